@@ -1,0 +1,2 @@
+"""casplan: PDDL+ planning via Constraint Answer Set Programming."""
+__version__ = "0.1.0"

@@ -1,0 +1,36 @@
+"""Timed plans: what the planner produces and the validator reads.
+
+Times and durations are exact rationals when they come from the planner and
+the decimal text's exact value when read from a file, so that nothing is
+rounded twice; the standard text format prints three decimals by default.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+
+@dataclass(frozen=True)
+class PlanStep:
+    time: Fraction
+    name: str                      # 'refuel gen tank1': schema and arguments, lower case
+    duration: Fraction | None = None
+    line: int | None = None        # line in the plan file, for messages
+
+    def format(self, digits: int = 3) -> str:
+        text = f"{float(self.time):.{digits}f}: ({self.name})"
+        if self.duration is not None:
+            text += f" [{float(self.duration):.{digits}f}]"
+        return text
+
+
+@dataclass(frozen=True)
+class Plan:
+    steps: tuple[PlanStep, ...]
+
+    def format(self, digits: int = 3) -> str:
+        ordered = sorted(self.steps, key=lambda s: s.time)
+        return "".join(step.format(digits) + "\n" for step in ordered)
+
+    def makespan(self) -> Fraction:
+        return max((s.time + (s.duration or 0) for s in self.steps), default=Fraction(0))
