@@ -1,0 +1,48 @@
+"""Read and ground a PDDL+ domain and problem and summarise the ground task:
+objects, ground operators, fluents by class, and the features a planner must handle."""
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import asdict
+
+HELP = "read and ground DOMAIN and PROBLEM and summarise the task"
+
+
+def configure(parser) -> None:
+    parser.add_argument("domain", help="PDDL+ domain file")
+    parser.add_argument("problem", help="PDDL+ problem file")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON")
+
+
+def run(args) -> int:
+    from ..task import load_task
+    from ..task.analysis import summarize
+    started = time.perf_counter()
+    task = load_task(args.domain, args.problem)
+    summary = summarize(task)
+    seconds = time.perf_counter() - started
+    if args.json:
+        data = {"domain": task.domain_name, "problem": task.problem_name, **asdict(summary),
+                "seconds": round(seconds, 4)}
+        print(json.dumps(data, indent=2))
+        return 0
+    s = summary
+    lines = [
+        f"domain {task.domain_name}, problem {task.problem_name}: grounded in {seconds:.3f} s",
+        f"objects            {s.objects}",
+        f"actions            {s.actions}",
+        f"durative actions   {s.durative_actions}",
+        f"processes          {s.processes}",
+        f"events             {s.events}",
+        f"constraints        {s.invariants}",
+        f"timed literals     {s.timed_literals}",
+        f"boolean fluents    {s.atoms}",
+        "numeric fluents    " + ", ".join(f"{n} {k}" for k, n in s.fluents.items()),
+        "conditions         " + ", ".join(f"{n} {k}" for k, n in s.conditions.items()),
+        "rates              " + ", ".join(f"{n} {k}" for k, n in s.rates.items()),
+        "functions          " + (", ".join(s.functions) or "none beyond + - *"),
+        "features           " + (", ".join(s.features) or "none"),
+    ]
+    print("\n".join(lines))
+    return 0

@@ -1,0 +1,156 @@
+"""S-expression reader for PDDL files that remembers where everything was.
+
+Every symbol and every list carries its line and column, so that the parser
+can point at the exact place of a problem. Names are lower-cased here (PDDL is
+case-insensitive). Two tokenisation quirks of real benchmark files are
+repaired with a warning: ``? g`` (a space after ``?``) and text after the
+first complete form (an extra ``)`` or a stray section).
+"""
+from __future__ import annotations
+
+import bisect
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Union
+
+from ..errors import CasplanError, warn
+
+
+@dataclass(frozen=True, slots=True)
+class Sym:
+    """A symbol (name, variable, keyword or number) with its position."""
+    text: str
+    file: str
+    line: int
+    col: int
+
+    @property
+    def where(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}"
+
+    def __str__(self) -> str:
+        return self.text
+
+
+@dataclass(frozen=True, slots=True)
+class SList:
+    """A parenthesised list; ``line``/``col`` are those of its ``(``."""
+    items: tuple["Node", ...]
+    file: str
+    line: int
+    col: int
+
+    @property
+    def where(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}"
+
+    def __len__(self) -> int:
+        return len(self.items)
+
+    def __getitem__(self, index):
+        return self.items[index]
+
+    def __iter__(self):
+        return iter(self.items)
+
+    def __str__(self) -> str:
+        return "(" + " ".join(map(str, self.items)) + ")"
+
+
+Node = Union[Sym, SList]
+
+_TOKEN = re.compile(r"\s+|;[^\n]*|\(|\)|[^\s();]+")
+
+
+@dataclass(frozen=True, slots=True)
+class Document:
+    """The first complete form of a file and the complete forms after it."""
+    form: SList
+    trailing: tuple[SList, ...]
+
+
+class _Positions:
+    """Maps a character offset to (line, column), both 1-based."""
+
+    def __init__(self, text: str):
+        self.starts = [0] + [m.end() for m in re.finditer("\n", text)]
+
+    def __call__(self, offset: int) -> tuple[int, int]:
+        line = bisect.bisect_right(self.starts, offset)
+        return line, offset - self.starts[line - 1] + 1
+
+
+def tokenize(text: str, file: str) -> list[Sym]:
+    """Lower-cased tokens without whitespace and comments; ``? g`` becomes ``?g``."""
+    pos = _Positions(text)
+    tokens: list[Sym] = []
+    joined_warned = False
+    for m in _TOKEN.finditer(text):
+        word = m.group()
+        if word[0].isspace() or word[0] == ";":
+            continue
+        line, col = pos(m.start())
+        if tokens and tokens[-1].text == "?" and word not in "()":
+            prev = tokens.pop()
+            if not joined_warned:
+                warn(f"space after '?' in '? {word}': read as '?{word.lower()}'", prev.where)
+                joined_warned = True
+            tokens.append(Sym("?" + word.lower(), file, prev.line, prev.col))
+            continue
+        tokens.append(Sym(word.lower(), file, line, col))
+    return tokens
+
+
+def _read_list(tokens: list[Sym], i: int) -> tuple[SList, int]:
+    """The list whose ``(`` is ``tokens[i]``, and the index after its ``)``."""
+    stack: list[tuple[Sym, list[Node]]] = [(tokens[i], [])]
+    i += 1
+    while i < len(tokens):
+        tok = tokens[i]
+        i += 1
+        if tok.text == "(":
+            stack.append((tok, []))
+        elif tok.text == ")":
+            opener, items = stack.pop()
+            node = SList(tuple(items), opener.file, opener.line, opener.col)
+            if not stack:
+                return node, i
+            stack[-1][1].append(node)
+        else:
+            stack[-1][1].append(tok)
+    opener = stack[-1][0]
+    raise CasplanError(
+        f"expected ')' to close '(' opened at {opener.line}:{opener.col}, found end of file",
+        f"{opener.file}:{tokens[-1].line}:{tokens[-1].col}")
+
+
+def read_text(text: str, file: str) -> Document:
+    """Read the first complete form of ``text``; complete forms after it are kept,
+    anything else after it is ignored with a warning."""
+    tokens = tokenize(text, file)
+    if not tokens:
+        raise CasplanError("empty file: expected '(define ...)'", file)
+    first = tokens[0]
+    if first.text != "(":
+        raise CasplanError(f"expected '(define ...)', found '{first.text}'", first.where)
+    form, i = _read_list(tokens, 0)
+    trailing: list[SList] = []
+    while i < len(tokens) and tokens[i].text == "(":
+        try:
+            node, i = _read_list(tokens, i)
+        except CasplanError:
+            break
+        trailing.append(node)
+    if i < len(tokens):
+        warn(f"'{tokens[i].text}' after the end of the (define ...) form is ignored", tokens[i].where)
+    return Document(form, tuple(trailing))
+
+
+def read_file(path: str) -> Document:
+    """Read a PDDL file; a missing or unreadable file is a CasplanError at ``path``."""
+    try:
+        text = Path(path).read_text(encoding="utf-8", errors="replace")
+    except OSError as exc:
+        raise CasplanError(f"cannot read file: {exc.strerror or exc}", str(path)) from None
+    return read_text(text, str(path))

@@ -1,0 +1,5 @@
+(define (problem two-cans)
+  (:domain small-generator)
+  (:objects g - generator c1 c2 - can)
+  (:init (= (fuel g) 70) (= (limit g) 120) (full c1) (full c2))
+  (:goal (ran g)))
