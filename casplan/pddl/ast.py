@@ -130,6 +130,9 @@ class Domain:
     processes: list[ActionSchema] = field(default_factory=list)
     events: list[ActionSchema] = field(default_factory=list)
     constraints: list[ConstraintSchema] = field(default_factory=list)
+    # names the domain uses as constants without declaring them (chasing-cars'
+    # ``car5``); the parser makes every problem declare them as objects
+    undeclared_constants: dict[str, Position] = field(default_factory=dict)
 
 
 # --------------------------------------------------------------------------

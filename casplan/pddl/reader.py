@@ -82,7 +82,8 @@ class _Positions:
 
 
 def tokenize(text: str, file: str) -> list[Sym]:
-    """Lower-cased tokens without whitespace and comments; ``? g`` becomes ``?g``."""
+    """Lower-cased tokens without whitespace and comments, then an end-of-file
+    marker (text ``""``); ``? g`` becomes ``?g``."""
     pos = _Positions(text)
     tokens: list[Sym] = []
     joined_warned = False
@@ -91,7 +92,7 @@ def tokenize(text: str, file: str) -> list[Sym]:
         if word[0].isspace() or word[0] == ";":
             continue
         line, col = pos(m.start())
-        if tokens and tokens[-1].text == "?" and word not in "()":
+        if tokens and tokens[-1].text == "?" and word not in ("(", ")"):
             prev = tokens.pop()
             if not joined_warned:
                 warn(f"space after '?' in '? {word}': read as '?{word.lower()}'", prev.where)
@@ -99,6 +100,7 @@ def tokenize(text: str, file: str) -> list[Sym]:
             tokens.append(Sym("?" + word.lower(), file, prev.line, prev.col))
             continue
         tokens.append(Sym(word.lower(), file, line, col))
+    tokens.append(Sym("", file, *pos(len(text))))
     return tokens
 
 
@@ -106,7 +108,7 @@ def _read_list(tokens: list[Sym], i: int) -> tuple[SList, int]:
     """The list whose ``(`` is ``tokens[i]``, and the index after its ``)``."""
     stack: list[tuple[Sym, list[Node]]] = [(tokens[i], [])]
     i += 1
-    while i < len(tokens):
+    while tokens[i].text:
         tok = tokens[i]
         i += 1
         if tok.text == "(":
@@ -122,27 +124,28 @@ def _read_list(tokens: list[Sym], i: int) -> tuple[SList, int]:
     opener = stack[-1][0]
     raise CasplanError(
         f"expected ')' to close '(' opened at {opener.line}:{opener.col}, found end of file",
-        f"{opener.file}:{tokens[-1].line}:{tokens[-1].col}")
+        tokens[i].where)
 
 
 def read_text(text: str, file: str) -> Document:
     """Read the first complete form of ``text``; complete forms after it are kept,
     anything else after it is ignored with a warning."""
     tokens = tokenize(text, file)
-    if not tokens:
-        raise CasplanError("empty file: expected '(define ...)'", file)
     first = tokens[0]
+    if not first.text:
+        raise CasplanError("empty file: expected '(define ...)'", f"{file}:1:1")
     if first.text != "(":
-        raise CasplanError(f"expected '(define ...)', found '{first.text}'", first.where)
+        raise CasplanError(f"expected '(define ...)' at the start of the file, found '{first.text}'",
+                           first.where)
     form, i = _read_list(tokens, 0)
     trailing: list[SList] = []
-    while i < len(tokens) and tokens[i].text == "(":
+    while tokens[i].text == "(":
         try:
             node, i = _read_list(tokens, i)
         except CasplanError:
             break
         trailing.append(node)
-    if i < len(tokens):
+    if tokens[i].text:
         warn(f"'{tokens[i].text}' after the end of the (define ...) form is ignored", tokens[i].where)
     return Document(form, tuple(trailing))
 

@@ -138,7 +138,8 @@ def summarize(task: Task) -> Summary:
         durative_actions=len(task.durative_actions), processes=len(task.processes),
         events=len(task.events), invariants=len(task.invariants),
         timed_literals=len(task.timed_literals), atoms=len(task.atoms),
-        fluents={k: classes.get(k, 0) for k in ("static", "discrete", "continuous")},
+        fluents={"static": classes.get("static", 0) + len(task.static_values),
+                 "discrete": classes.get("discrete", 0), "continuous": classes.get("continuous", 0)},
         conditions={k: conds.get(k, 0) for k in ("constant", "linear", "nonlinear")},
         rates={k: rates.get(k, 0) for k in ("constant", "linear", "nonlinear")},
         functions=functions, features=features)

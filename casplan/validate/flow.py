@@ -1,0 +1,227 @@
+"""Continuous change between two time points: the values of the numeric fluents
+while a fixed set of processes and durative actions is active.
+
+The rates form an ODE ``dx/dt = f(x)``. When every rate is a polynomial in
+fluents that are solved before it (constant rates, the car's v' = a, d' = v,
+the generator's fuel' = 0.1 * ptime^2, ...) the solution is computed exactly as
+polynomials in the elapsed time, and conditions along it become polynomials
+whose roots are the instants they change. Otherwise (a fluent whose rate depends
+on itself or a cycle, or a rate that is not a polynomial) the ODE is integrated
+with an adaptive Dormand-Prince 5(4) method to a relative and absolute error of
+about 1e-10 per unit of time; conditions are then located by sampling and
+bisection.
+"""
+from __future__ import annotations
+
+import bisect
+import math
+from fractions import Fraction
+from typing import Callable, Mapping
+
+from ..task.expr import DurationVar, Expr, Fluent, Num, Op, compile_expr, fluents_of
+from .conditions import value
+from .poly import Poly, ZERO_POLY
+
+TOLERANCE = 1e-10
+MAX_STEPS = 200_000
+
+
+def bind_duration(expr: Expr, duration: Fraction) -> Expr:
+    """``expr`` with ``?duration`` replaced by the action's duration."""
+    if isinstance(expr, DurationVar):
+        return Num(Fraction(duration))
+    if isinstance(expr, Op):
+        return Op(expr.op, tuple(bind_duration(a, duration) for a in expr.args))
+    return expr
+
+
+class Flow:
+    """The trajectory of all fluents over [0, horizon] from ``start`` values.
+
+    ``derivatives`` maps each changing fluent to its total rate. Fluents that do
+    not change keep their start value; reading an undefined one raises
+    ``Undefined``.
+    """
+
+    def __init__(self, start: Mapping[Fluent, float], derivatives: Mapping[Fluent, Expr],
+                 horizon: float):
+        self.start = dict(start)
+        self.horizon = horizon
+        self.derivatives = dict(derivatives)
+        self.changing = tuple(sorted(self.derivatives, key=str))
+        read = set(self.changing).union(*(fluents_of(e) for e in self.derivatives.values()))
+        for f in read:
+            value(f, self.start)   # raises Undefined for a fluent without a value
+        self._read = tuple(sorted(read - set(self.changing), key=str))
+        self.polys = self._solve_polynomially()
+        self._steps: list[tuple[float, list[float]]] | None = None
+        self._step_sizes: list[float] = []
+        if self.polys is None:
+            self._integrate()
+
+    # ------------------------------------------------------------ exact case
+
+    def _solve_polynomially(self) -> dict[Fluent, Poly] | None:
+        """Polynomials of the changing fluents when the system is triangular."""
+        polys: dict[Fluent, Poly] = {}
+        pending = dict(self.derivatives)
+        while pending:
+            ready = [f for f, e in pending.items() if not (fluents_of(e) & pending.keys())]
+            if not ready:
+                return None        # a fluent's rate depends on itself: not triangular
+            for f in ready:
+                rate = to_poly(pending.pop(f), polys, self.start)
+                if rate is None:
+                    return None
+                polys[f] = rate.integral(self.start[f])
+        return polys
+
+    def poly(self, expr: Expr) -> Poly | None:
+        """``expr`` along the flow as a polynomial in the elapsed time, if it is one."""
+        if self.polys is None:
+            return None
+        return to_poly(expr, self.polys, self.start)
+
+    # ------------------------------------------------------------ numeric case
+
+    def _integrate(self) -> None:
+        order = self.changing + self._read          # constants ride along, rate 0
+        index = {f: i for i, f in enumerate(order)}
+        funcs = [compile_expr(self.derivatives[f], index) for f in self.changing]
+        constant = [0.0] * len(self._read)
+
+        def field(x: list[float]) -> list[float]:
+            try:
+                return [fn(x) for fn in funcs] + constant
+            except (ZeroDivisionError, ValueError, OverflowError):
+                return [math.nan] * len(x)
+
+        self._field = field
+        x = [self.start[f] for f in order]
+        t, h = 0.0, min(self.horizon, 1e-3) or 1e-3
+        steps = [(0.0, x)]
+        sizes: list[float] = []
+        count = 0
+        while t < self.horizon and count < MAX_STEPS:
+            count += 1
+            h = min(h, self.horizon - t)
+            new, err = _dopri_step(field, x, h)
+            scale = max(1.0, max((abs(v) for v in x[:len(self.changing)]), default=1.0))
+            if err <= TOLERANCE * scale * max(h, 1e-12) or h < 1e-12 or math.isnan(err):
+                t += h
+                x = new
+                steps.append((t, x))
+                sizes.append(h)
+                if math.isnan(err) or any(math.isnan(v) for v in x):
+                    break
+            factor = 0.9 * (TOLERANCE * scale * max(h, 1e-12) / err) ** 0.2 if err > 0 else 4.0
+            h *= min(4.0, max(0.1, factor))
+        self._steps = steps
+        self._step_sizes = sizes
+
+    def sample_times(self) -> list[float]:
+        """Instants at which to sample a condition when looking for changes."""
+        if self.polys is not None or self._steps is None:
+            grid = []
+        else:
+            grid = [t for t, _ in self._steps]
+        n = 256
+        grid += [self.horizon * i / n for i in range(n + 1)]
+        return sorted(set(grid))
+
+    # ------------------------------------------------------------ values
+
+    def at(self, t: float) -> dict[Fluent, float]:
+        """All fluent values at elapsed time ``t`` (0 <= t <= horizon)."""
+        values = dict(self.start)
+        if not self.changing:
+            return values
+        if self.polys is not None:
+            for f, p in self.polys.items():
+                values[f] = p(t)
+            return values
+        times = [s for s, _ in self._steps]
+        i = max(0, bisect.bisect_right(times, t) - 1)
+        t0, x = self._steps[i]
+        if t > t0:
+            x, _ = _dopri_step(self._field, x, t - t0)
+        values.update(zip(self.changing, x))   # the constants come after
+        return values
+
+    def curve(self, expr: Expr) -> Callable[[float], float] | Poly:
+        """``expr`` as a function of the elapsed time: a Poly when exact."""
+        p = self.poly(expr)
+        if p is not None:
+            return p
+        return lambda t: value(expr, self.at(t))
+
+
+def to_poly(expr: Expr, polys: Mapping[Fluent, Poly],
+            constants: Mapping[Fluent, float] | None = None) -> Poly | None:
+    """``expr`` as a polynomial in time, fluents in ``polys`` being the changing
+    ones and others read from ``constants``; None if it is not a polynomial."""
+    if isinstance(expr, Num):
+        return Poly.of(float(expr.value))
+    if isinstance(expr, Fluent):
+        if expr in polys:
+            return polys[expr]
+        if constants is None:
+            return None
+        return Poly.of(value(expr, constants))
+    if isinstance(expr, DurationVar):
+        return None
+    if not (fluents_of(expr) & polys.keys()):
+        return Poly.of(value(expr, constants or {}))
+    args = [to_poly(a, polys, constants) for a in expr.args]
+    if any(a is None for a in args):
+        return None
+    op = expr.op
+    if op == "+":
+        out = ZERO_POLY
+        for a in args:
+            out = out + a
+        return out
+    if op == "-":
+        out = args[0]
+        for a in args[1:]:
+            out = out - a
+        return out
+    if op == "neg":
+        return -args[0]
+    if op == "*":
+        out = Poly.of(1.0)
+        for a in args:
+            out = out * a
+        return out
+    if op == "/" and args[1].degree == 0 and args[1].coeffs[0] != 0:
+        return args[0].scale(1.0 / args[1].coeffs[0])
+    if op == "^" and args[1].degree <= 0:
+        n = args[1].coeffs[0] if args[1].coeffs else 0.0
+        if n >= 0 and n == int(n):
+            return args[0].power(int(n))
+    return None
+
+
+# Dormand-Prince 5(4) tableau.
+_C = (0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0)
+_A = ((),
+      (1 / 5,),
+      (3 / 40, 9 / 40),
+      (44 / 45, -56 / 15, 32 / 9),
+      (19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729),
+      (9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656),
+      (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84))
+_B5 = (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0)
+_B4 = (5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40)
+
+
+def _dopri_step(field, x: list[float], h: float) -> tuple[list[float], float]:
+    """One Dormand-Prince step: the 5th-order result and the error estimate."""
+    ks: list[list[float]] = []
+    for row in _A:
+        xi = [xj + h * sum(a * k[j] for a, k in zip(row, ks)) for j, xj in enumerate(x)]
+        ks.append(field(xi))
+    new = [xj + h * sum(b * k[j] for b, k in zip(_B5, ks)) for j, xj in enumerate(x)]
+    low = [xj + h * sum(b * k[j] for b, k in zip(_B4, ks)) for j, xj in enumerate(x)]
+    err = max((abs(a - b) for a, b in zip(new, low)), default=0.0)
+    return new, err

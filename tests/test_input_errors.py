@@ -1,0 +1,189 @@
+"""Malformed input: each error names file:line:col, what was found and what was expected."""
+import pytest
+
+from casplan.errors import CasplanError, UnsupportedError
+from casplan.pddl.parser import parse_domain, parse_problem
+
+DOMAIN = """(define (domain gen)
+  (:requirements :typing :fluents)
+  (:types generator tank)
+  (:predicates (available ?t - tank) (refueling ?g - generator) (generator-ran))
+  (:functions (fuel ?g - generator))
+  (:action refuel
+    :parameters (?g - generator ?t - tank)
+    :precondition (available ?t)
+    :effect (and (not (available ?t)) (increase (fuel ?g) 10))))
+"""
+
+PROBLEM = """(define (problem p) (:domain gen)
+  (:objects g - generator t1 - tank)
+  (:init (available t1) (= (fuel g) 0))
+  (:goal (generator-ran)))
+"""
+
+
+def write(tmp_path, name, text):
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+def domain_error(tmp_path, text, kind=CasplanError):
+    path = write(tmp_path, "d.pddl", text)
+    with pytest.raises(kind) as info:
+        parse_domain(path)
+    return path, info.value
+
+
+def problem_error(tmp_path, text, kind=CasplanError):
+    domain = parse_domain(write(tmp_path, "d.pddl", DOMAIN))
+    path = write(tmp_path, "p.pddl", text)
+    with pytest.raises(kind) as info:
+        parse_problem(path, domain)
+    return path, info.value
+
+
+def check(error, path, line, col, *words):
+    assert error.location == f"{path}:{line}:{col}"
+    assert str(error).startswith(f"{path}:{line}:{col}: error: ")
+    for w in words:
+        assert w in error.message, (w, error.message)
+
+
+def test_the_fixtures_are_valid(tmp_path):
+    domain = parse_domain(write(tmp_path, "d.pddl", DOMAIN))
+    assert parse_problem(write(tmp_path, "p.pddl", PROBLEM), domain).goal is not None
+
+
+def test_unbalanced_parentheses(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.rstrip()[:-1])
+    check(e, path, 9, 64, "expected ')' to close '(' opened at 1:1, found end of file")
+
+
+def test_unbalanced_parentheses_inside(tmp_path):
+    path, e = problem_error(tmp_path, PROBLEM.replace("(= (fuel g) 0))", "(= (fuel g) 0)"))
+    check(e, path, 5, 1, "expected ')' to close '(' opened at 1:1, found end of file")
+
+
+def test_unknown_predicate(tmp_path):
+    path, e = problem_error(tmp_path, PROBLEM.replace("(available t1)", "(availble t1)"))
+    check(e, path, 3, 11, "unknown predicate 'availble'",
+          "(declared: available, generator-ran, refueling)", "did you mean 'available'?")
+
+
+def test_unknown_predicate_in_domain(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.replace("(available ?t)\n", "(free ?t)\n"))
+    check(e, path, 8, 20, "unknown predicate 'free'", "declared: available")
+
+
+def test_unknown_function(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.replace("(increase (fuel ?g)", "(increase (fule ?g)"))
+    check(e, path, 9, 50, "unknown function 'fule'", "(declared: fuel)")
+
+
+def test_wrong_arity(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.replace("(available ?t)\n", "(available ?t ?g)\n"))
+    check(e, path, 8, 19, "wrong number of arguments for predicate 'available': expected 1, found 2")
+
+
+def test_wrong_arity_of_a_function_in_init(tmp_path):
+    path, e = problem_error(tmp_path, PROBLEM.replace("(= (fuel g) 0)", "(= (fuel) 0)"))
+    check(e, path, 3, 28, "wrong number of arguments for function 'fuel': expected 1, found 0")
+
+
+def test_undeclared_type_in_parameters(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.replace("?t - tank)\n", "?t - tnk)\n"))
+    check(e, path, 7, 38, "undeclared type 'tnk'", "(declared: generator, tank)")
+
+
+def test_undeclared_type_of_an_object(tmp_path):
+    path, e = problem_error(tmp_path, PROBLEM.replace("t1 - tank", "t1 - bucket"))
+    check(e, path, 2, 32, "undeclared type 'bucket'")
+
+
+def test_undefined_object_in_init(tmp_path):
+    path, e = problem_error(tmp_path, PROBLEM.replace("(available t1)", "(available t2)"))
+    check(e, path, 3, 21, "undefined object 't2'", "(declared: g, t1)")
+
+
+def test_undefined_object_in_goal(tmp_path):
+    path, e = problem_error(tmp_path, PROBLEM.replace("(generator-ran)))", "(refueling g2)))"))
+    check(e, path, 4, 21, "undefined object 'g2'")
+
+
+def test_bad_number(tmp_path):
+    path, e = problem_error(tmp_path, PROBLEM.replace("(= (fuel g) 0)", "(= (fuel g) 1.2.3)"))
+    check(e, path, 3, 37, "bad number '1.2.3'", "expected digits")
+
+
+def test_bad_number_in_domain(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.replace("(fuel ?g) 10)", "(fuel ?g) 10x)"))
+    check(e, path, 9, 59, "bad number '10x'")
+
+
+def test_missing_file(tmp_path):
+    path = str(tmp_path / "nowhere.pddl")
+    with pytest.raises(CasplanError) as info:
+        parse_domain(path)
+    assert info.value.location == path and "cannot read file" in info.value.message
+
+
+@pytest.mark.parametrize("text", ["", "  \n; only a comment\n"])
+def test_empty_file(tmp_path, text):
+    path, e = domain_error(tmp_path, text)
+    check(e, path, 1, 1, "empty file", "expected '(define ...)'")
+
+
+def test_text_before_define(tmp_path):
+    path, e = domain_error(tmp_path, "qq" + DOMAIN)
+    check(e, path, 1, 1, "expected '(define ...)' at the start of the file, found 'qq'")
+
+
+def test_unsupported_derived_predicates(tmp_path):
+    text = DOMAIN.replace("  (:action", "  (:derived (generator-ran) (refueling ?g))\n  (:action")
+    path, e = domain_error(tmp_path, text, UnsupportedError)
+    check(e, path, 6, 3, "derived predicates are not supported")
+
+
+def test_unknown_section_keyword(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.replace("(:functions", "(:function"))
+    check(e, path, 5, 4, "unknown domain section ':function'", "expected one of", ":functions")
+
+
+def test_unknown_keyword_in_action(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.replace(":precondition", ":pre"))
+    check(e, path, 8, 5, "unknown keyword ':pre' in action 'refuel'", ":precondition")
+
+
+def test_variable_not_among_the_parameters(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.replace("(available ?t)\n", "(available ?x)\n"))
+    check(e, path, 8, 30, "variable '?x' is not a parameter", "(in scope: ?g, ?t)")
+
+
+def test_problem_for_another_domain(tmp_path):
+    """A different :domain name alone is only a warning (benchmarks do it), but
+    symbols the domain lacks are errors."""
+    other = """(define (problem q) (:domain car)
+  (:objects c - car)
+  (:init (= (v c) 0))
+  (:goal (stopped c)))
+"""
+    path, e = problem_error(tmp_path, other)
+    check(e, path, 2, 17, "undeclared type 'car'", "(declared: generator, tank)")
+    path, e = problem_error(tmp_path, other.replace(" - car", ""))
+    check(e, path, 4, 11, "unknown predicate 'stopped'")
+
+
+def test_continuous_effect_in_an_action(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.replace("(fuel ?g) 10)", "(fuel ?g) (* #t 10))"))
+    check(e, path, 9, 39, "continuous effect (#t) outside a process or durative action")
+
+
+def test_duration_outside_a_durative_action(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.replace("(fuel ?g) 10)", "(fuel ?g) ?duration)"))
+    check(e, path, 9, 59, "'?duration' outside a durative action")
+
+
+def test_missing_goal(tmp_path):
+    path, e = problem_error(tmp_path, PROBLEM.replace("\n  (:goal (generator-ran))", ""))
+    check(e, path, 1, 1, "problem has no (:goal ...) section")
