@@ -187,3 +187,37 @@ def test_duration_outside_a_durative_action(tmp_path):
 def test_missing_goal(tmp_path):
     path, e = problem_error(tmp_path, PROBLEM.replace("\n  (:goal (generator-ran))", ""))
     check(e, path, 1, 1, "problem has no (:goal ...) section")
+
+
+def test_type_cycle(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.replace("(:types generator tank)", "(:types a - b b - a)"))
+    check(e, path, 3, 3, "is its own ancestor")
+
+
+def test_repeated_section(tmp_path):
+    path, e = problem_error(tmp_path, PROBLEM.replace("(:goal", "(:init) (:goal"))
+    check(e, path, 4, 4, "section ':init' given twice")
+
+
+def test_discrete_effect_in_a_process(tmp_path):
+    text = DOMAIN.replace("(:action refuel", "(:process refuel").replace(
+        "(increase (fuel ?g) 10)", "(increase (fuel ?g) (* #t 10))")
+    path, e = domain_error(tmp_path, text)
+    check(e, path, 9, 13, "process 'refuel' has a discrete effect")
+
+
+def test_hash_t_in_a_condition(tmp_path):
+    path, e = domain_error(tmp_path, DOMAIN.replace("(available ?t)\n", "(> (fuel ?g) #t)\n"))
+    check(e, path, 8, 32, "'#t' may only appear in a continuous effect")
+
+
+def test_misspelt_init_name_is_an_error_other_undeclared_names_a_warning(tmp_path, capsys):
+    """Choice: an undeclared name in :init cannot matter to the domain (ENHSP's uptime), so
+    it is ignored with a warning, unless it looks like a typo of a declared name."""
+    path, e = problem_error(tmp_path, PROBLEM.replace("(= (fuel g) 0)", "(= (fule g) 0)"))
+    check(e, path, 3, 28, "unknown function 'fule'", "did you mean 'fuel'?")
+    domain = parse_domain(write(tmp_path, "d.pddl", DOMAIN))
+    problem = parse_problem(write(tmp_path, "p.pddl", PROBLEM.replace("(= (fuel g) 0)", "(= (uptime g) 0)")),
+                            domain)
+    assert problem.init_values == {}
+    assert "p.pddl:3:28: warning: undeclared function 'uptime' in :init is ignored" in capsys.readouterr().err

@@ -26,7 +26,7 @@ from ..plan import Plan, PlanStep
 NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 STEP = re.compile(rf"^\s*(?P<time>{NUMBER})\??\s*:\s*(?P<body>.*?)\s*(?:\[\s*(?P<duration>{NUMBER})\??\s*\])?\s*$")
 NYX_CALL = re.compile(r"^(?P<name>[^\s()]+)\((?P<args>[^()]*)\)$")
-NO_PLAN = ("no plan found", "problem unsolvable", "unsolvable")   # SMTPlan+ and Nyx, ENHSP
+NO_PLAN = ("no plan found", "problem unsolvable")   # SMTPlan+ and Nyx, ENHSP
 ENHSP_PLAN = "Found Plan:"
 
 
@@ -73,12 +73,14 @@ class Extracted:
 def extract(output: str, vocabulary: Vocabulary) -> Extracted:
     """The plan in a planner's standard output (casplan's ``--json`` object, or text)."""
     data = _json_object(output)
-    if data is not None:
-        stats = data.get("stats") or {}
-        found = _text_plan(str(data.get("plan") or ""), vocabulary)
-        steps = found.steps if data.get("plan") is not None else None
-        return Extracted(steps, found.said_no_plan, stats.get("horizon"))
-    return _text_plan(output, vocabulary)
+    if data is None:
+        return _text_plan(output, vocabulary)
+    plan, horizon = data["plan"], (data.get("stats") or {}).get("horizon")
+    if plan is None:
+        return Extracted(None, False, horizon)
+    if isinstance(plan, list):                      # one step per item
+        plan = "\n".join(map(str, plan))
+    return Extracted(_text_plan(plan, vocabulary).steps or (), False, horizon)
 
 
 def _json_object(output: str) -> dict | None:
@@ -93,19 +95,20 @@ def _json_object(output: str) -> dict | None:
 
 def _text_plan(output: str, vocabulary: Vocabulary) -> Extracted:
     lines = output.splitlines()                      # also splits on SMTPlan+'s bare '\r'
-    block = ENHSP_PLAN in output
-    if block:
-        lines = _enhsp_block(lines)
-    steps = tuple(s for s in (_step(line, vocabulary) for line in lines) if s is not None)
+    block = _enhsp_block(lines)
+    steps = tuple(s for s in (_step(line, vocabulary) for line in (lines if block is None else block)) if s is not None)
     said_no_plan = any(phrase in output.lower() for phrase in NO_PLAN)
-    return Extracted(steps if steps or block else None, said_no_plan and not steps)
+    return Extracted(steps if steps or block is not None else None, said_no_plan and not steps)
 
 
-def _enhsp_block(lines: list[str]) -> list[str]:
-    """The lines from ``Found Plan:`` to the blank line (or ``Plan-Length``) after it."""
-    start = next(i for i, line in enumerate(lines) if line.strip() == ENHSP_PLAN) + 1
+def _enhsp_block(lines: list[str]) -> list[str] | None:
+    """The lines from ENHSP's ``Found Plan:`` to the blank line (or ``Plan-Length``) after
+    it; None without that header."""
+    start = next((i for i, line in enumerate(lines) if line.strip() == ENHSP_PLAN), None)
+    if start is None:
+        return None
     block = []
-    for line in lines[start:]:
+    for line in lines[start + 1:]:
         if not line.strip() or line.startswith("Plan-Length"):
             break
         block.append(line)

@@ -14,13 +14,12 @@ Choices worth knowing downstream:
 """
 from __future__ import annotations
 
-import difflib
 import re
 from fractions import Fraction
 from typing import Callable, Iterable, Mapping
 
 from ..errors import CasplanError, UnsupportedError, warn
-from ..task.expr import (ARITHMETIC, COMPARISONS, FUNCTIONS, ONE, TRUE, And, Atom,
+from ..task.expr import (ARITHMETIC, COMPARISONS, FUNCTIONS, ONE, TRUE, Atom,
                          Compare, Condition, DurationVar, Equal, Expr, Fluent, Not,
                          Num, Op, Quantified, make_and, make_or, simplify)
 from .ast import (ActionSchema, AddEffect, ConditionalEffect, ConstraintSchema,
@@ -43,7 +42,6 @@ _UNSUPPORTED = {
 }
 _REPEATABLE = (":action", ":durative-action", ":process", ":event", ":constraint")
 _DURATION_VAR = "?duration"
-_MISSPELT = 0.85          # difflib similarity from which an undeclared name is taken for a typo
 _CONNECTIVES = ("and", "or", "not", "imply", "exists", "forall") + COMPARISONS
 
 
@@ -105,6 +103,28 @@ def _number(sym: Sym) -> Fraction:
 
 def _is_number(sym: Sym) -> bool:
     return bool(_NUMERIC_START.match(sym.text))
+
+
+def _edit_distance(a: str, b: str) -> int:
+    """Insertions, deletions, substitutions and swaps of neighbours turning ``a`` into ``b``."""
+    before, row = None, list(range(len(b) + 1))
+    for i, ca in enumerate(a, 1):
+        current = [i]
+        for j, cb in enumerate(b, 1):
+            cost = min(row[j] + 1, current[j - 1] + 1, row[j - 1] + (ca != cb))
+            if before is not None and i > 1 and j > 1 and ca == b[j - 2] and a[i - 2] == cb:
+                cost = min(cost, before[j - 2] + 1)
+            current.append(cost)
+        before, row = row, current
+    return row[-1]
+
+
+def _typo_of(name: str, names: Iterable[str]) -> str | None:
+    """The declared name that ``name`` is most likely a misspelling of, if any:
+    one edit away (two for names of 8 characters or more)."""
+    limit = 1 + len(name) // 8
+    best = min(names, key=lambda n: _edit_distance(name, n), default=None)
+    return best if best is not None and _edit_distance(name, best) <= limit else None
 
 
 def _declared(names: Iterable[str]) -> str:
@@ -280,8 +300,8 @@ class _Body:
     def resolve(self, kind: str, table: Mapping[str, Parameters], sym: Sym) -> str:
         name = self.lookup(kind, table, sym)
         if name is None:
-            close = difflib.get_close_matches(sym.text, list(table), n=1)
-            hint = f"; did you mean '{close[0]}'?" if close else ""
+            typo = _typo_of(sym.text, table)
+            hint = f"; did you mean '{typo}'?" if typo else ""
             raise _error(f"unknown {kind} '{sym.text}' {_declared(table)}{hint}", sym)
         return name
 
@@ -301,8 +321,8 @@ class _Body:
     def _forward_constant(self, sym: Sym) -> str:
         """Tolerated: the domain names a problem object it does not declare
         (chasing-cars' ``car5``); every problem must then declare it."""
-        self.warnings.once(f"constant {sym.text}", f"undeclared constant '{sym.text}' {_declared(self.objects)}:"
-                           " the problem must declare it as an object", sym.where)
+        self.warnings.once(f"constant {sym.text}", f"undeclared constant '{sym.text}' "
+                           f"{_declared(self.objects)}: the problem must declare it as an object", sym.where)
         self.undeclared.setdefault(sym.text, _position(sym))
         return sym.text
 
@@ -410,8 +430,8 @@ class _Body:
         sym = node[0]
         if _head(node) in _CONNECTIVES or self.lookup("predicate", self.predicates, sym) is not None:
             return False
-        self.warnings.once(f"never {sym.text}", f"undeclared predicate '{sym.text}' {_declared(self.predicates)}:"
-                           f" '(not {node})' always holds", node.where)
+        self.warnings.once(f"never {sym.text}", f"undeclared predicate '{sym.text}' "
+                           f"{_declared(self.predicates)}: '(not {node})' always holds", node.where)
         return True
 
     def _is_term(self, node: Node) -> bool:
@@ -629,7 +649,8 @@ def _keywords(node: SList, start: int, allowed: tuple[str, ...], what: str) -> d
     while i < len(node):
         key = _sym(node[i], f"a keyword ({', '.join(allowed)})")
         if key.text not in allowed:
-            raise _error(f"unknown keyword {_found(key)} in {what} (expected one of {', '.join(allowed)})", key)
+            raise _error(f"unknown keyword {_found(key)} in {what} "
+                         f"(expected one of {', '.join(allowed)})", key)
         if i + 1 == len(node):
             raise _error(f"expected a value after '{key.text}', found the end of the {what}", key)
         if key.text in out:
@@ -639,7 +660,9 @@ def _keywords(node: SList, start: int, allowed: tuple[str, ...], what: str) -> d
     return out
 
 
-def _operator_head(section: SList, body: _Body, allowed: tuple[str, ...]) -> tuple[str, dict[str, Node], Parameters]:
+def _operator_head(section: SList, body: _Body,
+                   allowed: tuple[str, ...]) -> tuple[str, dict[str, Node], Parameters]:
+    """Name, ``:keyword value`` fields and parameters of an action, process, event or constraint."""
     kind = section[0].text[1:]
     if len(section) < 2:
         raise _error(f"expected a name after ':{kind}'", section)
@@ -666,7 +689,8 @@ def _instant(domain: Domain, section: SList, body: _Body) -> None:
 
 
 def _durative(domain: Domain, section: SList, body: _Body) -> None:
-    name, fields, params = _operator_head(section, body, (":parameters", ":duration", ":condition", ":effect"))
+    name, fields, params = _operator_head(section, body,
+                                          (":parameters", ":duration", ":condition", ":effect"))
     env = {**dict(params), _DURATION_VAR: "number"}
     duration = _duration(fields[":duration"], body, env) if ":duration" in fields else ()
     conditions: dict[str, list[Condition]] = {"start": [], "all": [], "end": []}
@@ -689,7 +713,8 @@ def _duration(node: Node, body: _Body, env: Mapping[str, str]) -> tuple[Duration
     if _head(node) == "and":
         return tuple(c for a in node[1:] for c in _duration(a, body, env))
     op = _head(node)
-    if op not in COMPARISONS or len(node) != 3 or not isinstance(node[1], Sym) or node[1].text != _DURATION_VAR:
+    on_duration = len(node) == 3 and isinstance(node[1], Sym) and node[1].text == _DURATION_VAR
+    if op not in COMPARISONS or not on_duration:
         raise _error(f"expected a duration constraint '(= ?duration ...)', found {_found(node)}", node)
     return (DurationConstraint(op, body.expr(node[2], env)),)
 
@@ -724,7 +749,8 @@ def _timed_effects(node: Node, body: _Body, env: Mapping[str, str], out: dict[st
     if _head(node) in ("at", "over") and len(node) == 3 and isinstance(node[1], Sym):
         when, inner = _timed(node, "'(at start ...)' or '(at end ...)'")
         if when == "all":
-            raise _error("expected '(at start ...)' or '(at end ...)', found '(over all ...)' in an effect", node)
+            raise _error("expected '(at start ...)' or '(at end ...)' in an effect, "
+                         "found '(over all ...)'", node)
         out[when].extend(body.effects(inner, env, "discrete"))
     elif _head(node) == "and" or not len(node):
         for part in node[1:]:
@@ -877,7 +903,7 @@ def _undeclared_in_init(kind: str, body: _Body, node: Node) -> bool:
     table = body.functions if kind == "function" else body.predicates
     if body.lookup(kind, table, sym) is not None:
         return False
-    if difflib.get_close_matches(sym.text, list(table), n=1, cutoff=_MISSPELT):
+    if _typo_of(sym.text, table):
         body.resolve(kind, table, sym)
     body.warnings.once(f"init {sym.text}", f"undeclared {kind} '{sym.text}' in :init is ignored "
                        f"{_declared(table)}", sym.where)

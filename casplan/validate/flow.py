@@ -55,7 +55,6 @@ class Flow:
         self._read = tuple(sorted(read - set(self.changing), key=str))
         self.polys = self._solve_polynomially()
         self._steps: list[tuple[float, list[float]]] | None = None
-        self._step_sizes: list[float] = []
         if self.polys is None:
             self._integrate()
 
@@ -100,7 +99,6 @@ class Flow:
         x = [self.start[f] for f in order]
         t, h = 0.0, min(self.horizon, 1e-3) or 1e-3
         steps = [(0.0, x)]
-        sizes: list[float] = []
         count = 0
         while t < self.horizon and count < MAX_STEPS:
             count += 1
@@ -111,13 +109,11 @@ class Flow:
                 t += h
                 x = new
                 steps.append((t, x))
-                sizes.append(h)
                 if math.isnan(err) or any(math.isnan(v) for v in x):
                     break
             factor = 0.9 * (TOLERANCE * scale * max(h, 1e-12) / err) ** 0.2 if err > 0 else 4.0
             h *= min(4.0, max(0.1, factor))
         self._steps = steps
-        self._step_sizes = sizes
 
     def sample_times(self) -> list[float]:
         """Instants at which to sample a condition when looking for changes."""

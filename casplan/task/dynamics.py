@@ -1,0 +1,151 @@
+"""Closed-form flows: the exact value of every fluent within one step.
+
+Within a step the set of active sources is fixed, so the numeric fluents follow
+the ODE system x' = sum of the active rates. When that system is triangular
+(no fluent's rate depends, directly or through others, on the fluent itself)
+and every rate is a polynomial, each fluent is a polynomial in the time t since
+the step began, whose coefficients are expressions in the fluents' values at
+the start of the step: x(t) = x(0) + integral of its rate. That polynomial is
+exact, so an encoding built on it has no discretisation error.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Iterable, Mapping
+
+from .model import Rate
+from .expr import ZERO, DurationVar, Expr, Fluent, Num, Op, fluents_of, simplify
+
+Poly = tuple[Expr, ...]       # coefficients of t**0, t**1, ...: expressions in the start values
+
+
+def _trim(p: list[Expr]) -> Poly:
+    out = [simplify(c) for c in p]
+    while out and out[-1] == ZERO:
+        out.pop()
+    return tuple(out)
+
+
+def _add(p: Poly, q: Poly) -> Poly:
+    n = max(len(p), len(q))
+    return _trim([Op("+", tuple(x[i] for x in (p, q) if i < len(x))) for i in range(n)])
+
+
+def _scale(p: Poly, k: Expr) -> Poly:
+    return _trim([Op("*", (k, c)) for c in p])
+
+
+def _mul(p: Poly, q: Poly) -> Poly:
+    if not p or not q:
+        return ()
+    terms: list[list[Expr]] = [[] for _ in range(len(p) + len(q) - 1)]
+    for i, a in enumerate(p):
+        for j, b in enumerate(q):
+            terms[i + j].append(Op("*", (a, b)))
+    return _trim([Op("+", tuple(t)) for t in terms])
+
+
+def _integrate(p: Poly) -> Poly:
+    """The antiderivative that is 0 at t = 0."""
+    return _trim([ZERO] + [Op("*", (Num(Fraction(1, i + 1)), c)) for i, c in enumerate(p)])
+
+
+def _constant(p: Poly) -> Expr | None:
+    if len(p) > 1:
+        return None
+    return p[0] if p else ZERO
+
+
+def _as_poly(expr: Expr, flows: Mapping[Fluent, Poly]) -> Poly | None:
+    """``expr`` along the flows as a polynomial in t, or None if it is not one."""
+    if isinstance(expr, (Num, DurationVar)):
+        return _trim([expr])
+    if isinstance(expr, Fluent):
+        return flows.get(expr, (expr,))
+    parts = [_as_poly(a, flows) for a in expr.args]
+    if any(p is None for p in parts):
+        return None
+    op = expr.op
+    if op == "+":
+        out: Poly = ()
+        for p in parts:
+            out = _add(out, p)
+        return out
+    if op == "neg":
+        return _scale(parts[0], Num(Fraction(-1)))
+    if op == "-":
+        out = parts[0]
+        for p in parts[1:]:
+            out = _add(out, _scale(p, Num(Fraction(-1))))
+        return out
+    if op == "*":
+        out = (Num(Fraction(1)),)
+        for p in parts:
+            out = _mul(out, p)
+        return out
+    if op == "/":
+        divisor = _constant(parts[1])
+        if divisor is None:
+            return None
+        return _scale(parts[0], Op("/", (Num(Fraction(1)), divisor)))
+    if op == "^":
+        exponent = _constant(parts[1])
+        if _constant(parts[0]) is not None:
+            return None if exponent is None else _trim([Op("^", (_constant(parts[0]), exponent))])
+        exponent = simplify(exponent) if exponent is not None else None
+        if not (isinstance(exponent, Num) and exponent.value.denominator == 1 and exponent.value >= 0):
+            return None
+        out = (Num(Fraction(1)),)
+        for _ in range(int(exponent.value)):
+            out = _mul(out, parts[0])
+        return out
+    args = [_constant(p) for p in parts]
+    if any(a is None for a in args):
+        return None
+    return _trim([Op(op, tuple(args))])
+
+
+def total_rates(rates: Iterable[Rate]) -> dict[Fluent, Expr]:
+    """The derivative of each fluent when the given rates (of the active sources) apply."""
+    per_fluent: dict[Fluent, list[Expr]] = {}
+    for r in rates:
+        per_fluent.setdefault(r.fluent, []).append(r.rate)
+    return {f: simplify(Op("+", tuple(rs))) for f, rs in per_fluent.items()}
+
+
+def closed_form(rates: Mapping[Fluent, Expr]) -> dict[Fluent, Poly] | None:
+    """The polynomial flow of every changing fluent for the given total rates,
+    or None when the system is not triangular-polynomial (then it has to be
+    integrated numerically or discretised)."""
+    changing = set(rates)
+    order: list[Fluent] = []
+    state: dict[Fluent, int] = {}          # 1 = being visited, 2 = done
+
+    def visit(f: Fluent) -> bool:
+        if state.get(f) == 2:
+            return True
+        if state.get(f) == 1:
+            return False                    # a cycle: f's rate depends on f
+        state[f] = 1
+        for g in fluents_of(rates[f]) & changing:
+            if not visit(g):
+                return False
+        state[f] = 2
+        order.append(f)
+        return True
+
+    if not all(visit(f) for f in sorted(changing, key=str)):
+        return None
+    flows: dict[Fluent, Poly] = {}
+    for f in order:
+        rate = _as_poly(rates[f], flows)
+        if rate is None:
+            return None
+        flows[f] = _add((f,), _integrate(rate))
+    return flows
+
+
+def evaluate_poly(p: Poly, t: Expr) -> Expr:
+    """The flow's value at time ``t`` (an expression, e.g. the step's duration)."""
+    terms = [c if i == 0 else Op("*", (c, Op("^", (t, Num(Fraction(i)))))) for i, c in enumerate(p)]
+    return simplify(Op("+", tuple(terms))) if terms else ZERO

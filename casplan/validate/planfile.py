@@ -1,0 +1,101 @@
+"""Reading plans in the standard timed format::
+
+    ; a comment
+    0.000: (generate gen) [1000.000]
+    990:   (refuel gen tank1) [10]
+
+Times and durations are kept as the exact rationals of their decimal text.
+Unlike VAL, which silently drops a line it cannot read together with every line
+after it, any line that is not a plan step is an error here: a truncated plan
+would be validated as if it were the plan the user meant.
+"""
+from __future__ import annotations
+
+import re
+from fractions import Fraction
+from pathlib import Path
+
+from ..errors import CasplanError
+from ..plan import Plan, PlanStep
+from ..task.model import DurativeAction, Task
+
+_NUMBER = r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
+_STEP = re.compile(
+    rf"\s*(?P<time>{_NUMBER})\s*:\s*\(\s*(?P<body>[^()\[\];]*?)\s*\)"
+    rf"\s*(?:\[\s*(?P<duration>{_NUMBER})\s*\])?\s*$")
+
+
+def read_plan(source: str | Path, task: Task, name: str | None = None) -> Plan:
+    """The plan in ``source`` (a path, or the plan text itself when it is a str
+    holding a newline or a parenthesis, or is blank). Every step must name an
+    action of ``task`` with the right arguments; CasplanError otherwise, with
+    the location ``plan:line:col``."""
+    if isinstance(source, Path) or not _looks_like_text(source):
+        path = Path(source)
+        try:
+            text = path.read_text(encoding="utf-8", errors="replace")
+        except OSError as error:
+            raise CasplanError(f"cannot read the plan: {error.strerror}", str(path)) from None
+        name = name or str(path)
+    else:
+        text = source
+        name = name or "plan"
+    steps = []
+    for number, line in enumerate(text.splitlines(), start=1):
+        content = line.split(";", 1)[0]
+        if content.strip():
+            steps.append(_read_step(content, number, name, task))
+    return Plan(tuple(steps))
+
+
+def _looks_like_text(source: str) -> bool:
+    return not source.strip() or "\n" in source or "(" in source
+
+
+def _read_step(line: str, number: int, name: str, task: Task) -> PlanStep:
+    def error(message: str, column: int) -> CasplanError:
+        return CasplanError(message, f"{name}:{number}:{column + 1}")
+
+    match = _STEP.fullmatch(line)
+    if match is None:
+        raise error(_diagnose(line), len(line) - len(line.lstrip()))
+    time = Fraction(match["time"])
+    if time < 0:
+        raise error(f"negative time {match['time']}", match.start("time"))
+    words = match["body"].lower().split()
+    if not words:
+        raise error("a plan step needs an action name", match.start("body"))
+    action_name = " ".join(words)
+    try:
+        op = task.operator(action_name)
+    except CasplanError as problem:
+        raise error(problem.message, match.start("body")) from None
+    if op is None:
+        raise error(f"unknown action '{words[0]}'", match.start("body"))
+    duration = None if match["duration"] is None else Fraction(match["duration"])
+    if isinstance(op, DurativeAction):
+        if duration is None:
+            raise error(f"durative action '{words[0]}' needs a duration [d]", len(line.rstrip()))
+        if duration < 0:
+            raise error(f"negative duration {match['duration']}", match.start("duration"))
+    elif duration is not None:
+        if duration != 0:
+            raise error(f"'{words[0]}' is instantaneous: it takes no duration",
+                        match.start("duration"))
+        duration = None
+    return PlanStep(time, action_name, duration, number)
+
+
+def _diagnose(line: str) -> str:
+    """Why a line is not a plan step, in the terms of the format."""
+    text = line.strip()
+    head = re.match(rf"({_NUMBER})?\s*(:)?\s*(\()?", text)
+    if not head.group(1):
+        return f"expected 'TIME: (action args) [duration]', got '{text}'"
+    if not head.group(2):
+        return f"expected ':' after the time {head.group(1)}"
+    if not head.group(3):
+        return "expected '(' before the action name"
+    if text.count("(") != text.count(")"):
+        return "unbalanced parentheses in the plan step"
+    return f"cannot read the plan step '{text}'"
