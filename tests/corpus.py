@@ -16,3 +16,23 @@ def problem_pairs():
             for domain in sorted(folder.glob("domain*.pddl")):
                 for problem in problems:
                     yield domain, problem
+
+
+# Pairs that are really broken upstream: (folder, domain file, problems or None for all,
+# words of the error).
+BROKEN = [
+    ("hasp", "domain-cost.pddl", None, "expected '(define ...)' at the start of the file, found 'qq'"),
+    ("car-nyx", "domain.pddl", ["p12.pddl"],
+     "PDDL3 trajectory constraints (:constraints) are not supported"),
+    ("zermelo", "domain.pddl", None,                                        # init has (ahead)
+     "wrong number of arguments for predicate 'ahead': expected 1, found 0"),
+]
+
+
+def expected_failure(domain, problem):
+    """The words of the error a broken pair must fail with, or None for a good pair."""
+    for folder, domain_name, problems, words in BROKEN:
+        if (domain.parent.name == folder and domain.parent.parent == BENCHMARKS
+                and domain.name == domain_name and (problems is None or problem.name in problems)):
+            return words
+    return None

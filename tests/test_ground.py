@@ -1,4 +1,5 @@
 """Grounding, simplification and fluent/linearity classification on the benchmark domains."""
+import time
 from fractions import Fraction
 
 import pytest
@@ -7,7 +8,7 @@ from casplan.task import load_task
 from casplan.task.analysis import summarize
 from casplan.task.expr import (Compare, Fluent, Num, Op, linear_form, linearity, num, simplify)
 
-from .corpus import BENCHMARKS
+from .corpus import BENCHMARKS, expected_failure, problem_pairs
 
 
 def task_of(folder, problem="p01.pddl", domain="domain.pddl"):
@@ -100,3 +101,15 @@ def test_plan_step_for_a_pruned_action_is_grounded_on_demand():
     op = task.operator("refuel gen tank2")
     assert op is not None and op.name == "refuel gen tank2"
     assert task.operator("fly gen") is None
+
+
+def test_every_benchmark_pair_grounds_within_a_minute():
+    start = time.perf_counter()
+    grounded = 0
+    for domain, problem in problem_pairs():
+        if expected_failure(domain, problem) is None:
+            task = load_task(domain, problem)
+            assert task.goal is not None
+            grounded += 1
+    assert grounded > 600
+    assert time.perf_counter() - start < 60

@@ -3,6 +3,7 @@ import pytest
 
 from casplan.errors import CasplanError, UnsupportedError
 from casplan.pddl.parser import parse_domain, parse_problem
+from casplan.task.expr import Fluent
 
 DOMAIN = """(define (domain gen)
   (:requirements :typing :fluents)
@@ -212,12 +213,13 @@ def test_hash_t_in_a_condition(tmp_path):
 
 
 def test_misspelt_init_name_is_an_error_other_undeclared_names_a_warning(tmp_path, capsys):
-    """Choice: an undeclared name in :init cannot matter to the domain (ENHSP's uptime), so
-    it is ignored with a warning, unless it looks like a typo of a declared name."""
+    """Choice: an undeclared function given a value in :init (ENHSP's uptime) is declared for
+    that problem with a warning, unless it looks like a typo of a declared name."""
     path, e = problem_error(tmp_path, PROBLEM.replace("(= (fuel g) 0)", "(= (fule g) 0)"))
-    check(e, path, 3, 28, "unknown function 'fule'", "did you mean 'fuel'?")
+    check(e, path, 3, 29, "unknown function 'fule'", "did you mean 'fuel'?")
     domain = parse_domain(write(tmp_path, "d.pddl", DOMAIN))
     problem = parse_problem(write(tmp_path, "p.pddl", PROBLEM.replace("(= (fuel g) 0)", "(= (uptime g) 0)")),
                             domain)
-    assert problem.init_values == {}
-    assert "p.pddl:3:28: warning: undeclared function 'uptime' in :init is ignored" in capsys.readouterr().err
+    assert problem.init_values == {Fluent("uptime", ("g",)): 0}
+    assert ("p.pddl:3:29: warning: undeclared function 'uptime' is declared from its value in :init"
+            in capsys.readouterr().err)

@@ -12,28 +12,7 @@ from casplan.pddl.reader import SList, Sym, read_text
 from casplan.task.expr import (ONE, TRUE, And, Atom, Compare, DurationVar, Equal, Fluent, Not,
                                Num, Op, Or, Quantified, num)
 
-from .corpus import BENCHMARKS, problem_pairs
-
-# Pairs that are really broken upstream: (folder, domain file, problems or None for all,
-# words of the error).
-BROKEN = [
-    ("hasp", "domain-cost.pddl", None, "expected '(define ...)' at the start of the file, found 'qq'"),
-    ("car-nyx", "domain.pddl", ["p12.pddl"],
-     "PDDL3 trajectory constraints (:constraints) are not supported"),
-    ("linear-race", "domain.pddl", None, "unknown function 'max_speed'"),   # used, never declared
-    ("utc2", "domain.pddl", None, "unknown function 'time'"),               # used, never declared
-    ("zermelo", "domain.pddl", None,                                        # init has (ahead)
-     "wrong number of arguments for predicate 'ahead': expected 1, found 0"),
-]
-
-
-def _expected_failure(domain, problem):
-    for folder, domain_name, problems, words in BROKEN:
-        if (domain.parent.name == folder and domain.parent.parent == BENCHMARKS
-                and domain.name == domain_name and (problems is None or problem.name in problems)):
-            return words
-    return None
-
+from .corpus import BENCHMARKS, expected_failure, problem_pairs
 
 def test_every_benchmark_pair_parses_or_is_listed_as_broken():
     pairs = list(problem_pairs())
@@ -41,7 +20,7 @@ def test_every_benchmark_pair_parses_or_is_listed_as_broken():
     start = time.perf_counter()
     unexpected = []
     for domain, problem in pairs:
-        words = _expected_failure(domain, problem)
+        words = expected_failure(domain, problem)
         try:
             parse_problem(str(problem), parse_domain(str(domain)))
             if words is not None:
@@ -256,13 +235,22 @@ def test_hasp_total_cost_and_implicit_process_rate(capsys):
     assert "has no '#t': read as a rate" in err and "declared twice" in err
 
 
-def test_undeclared_symbols_in_init_are_ignored(capsys):
-    _, problem = _pair("generator-nonlinear-enhsp")
-    assert not any(f.name == "uptime" for f in problem.init_values)
+def test_undeclared_functions_in_init_are_declared_and_undeclared_facts_ignored(capsys):
+    domain, problem = _pair("generator-nonlinear-enhsp")
+    assert problem.init_values[Fluent("uptime", ("gen_1",))] == 0
+    assert "uptime" not in domain.functions          # declared for that problem only
     assert not any(a.name == "not_refueling" for a in problem.init_true)
     err = capsys.readouterr().err
-    assert "undeclared function 'uptime' in :init is ignored" in err
+    assert "undeclared function 'uptime' is declared from its value in :init" in err
     assert "undeclared predicate 'not_refueling' in :init is ignored" in err
+
+
+def test_linear_race_goal_reads_a_function_only_the_problem_gives(capsys):
+    _, problem = _pair("linear-race")
+    assert problem.init_values[Fluent("final_distance")] == 30000
+    assert "final_distance" in str(problem.goal)
+    err = capsys.readouterr().err
+    assert "undeclared function 'max_speed' with 1 argument(s) is declared from this use" in err
 
 
 def test_negative_init_literals_and_bare_functions_in_init():
@@ -307,3 +295,29 @@ def test_duration_in_effect_of_drive():
     domain, _ = _pair("drive")
     (accelerate,) = domain.durative_actions
     assert accelerate.end_effects[0].value == DurationVar()
+
+
+IMPLICIT_DOMAIN = """(define (domain race) (:requirements :fluents)
+  (:types vehicle)
+  (:functions (v ?x - vehicle))
+  (:event limit :parameters (?x - vehicle)
+    :precondition (> (v ?x) (max_speed ?x))
+    :effect (assign (v ?x) (max_speed ?x))))"""
+
+
+def test_a_function_used_but_never_declared_is_declared_from_its_use(capsys):
+    domain = parse_domain_text(IMPLICIT_DOMAIN, "race.pddl")
+    assert domain.functions["max_speed"] == (("?x", "vehicle"),)
+    assert "race.pddl:5:30: warning: undeclared function 'max_speed'" in capsys.readouterr().err
+    problem = parse_problem_text("""(define (problem p) (:domain race) (:objects b - vehicle)
+      (:init (= (v b) 0) (= (max_speed b) 55)) (:goal (> (v b) 1)))""", domain)
+    assert problem.init_values[Fluent("max_speed", ("b",))] == 55
+
+
+def test_an_implicit_function_the_problem_never_gives_is_an_error():
+    domain = parse_domain_text(IMPLICIT_DOMAIN, "race.pddl")
+    with pytest.raises(CasplanError) as e:
+        parse_problem_text("""(define (problem p) (:domain race) (:objects b - vehicle)
+          (:init (= (v b) 0)) (:goal (> (v b) 1)))""", domain, "p.pddl")
+    assert e.value.location == "p.pddl:1:1"
+    assert "uses the function 'max_speed' (at race.pddl:5:30) without declaring it" in e.value.message

@@ -133,6 +133,9 @@ class Domain:
     # names the domain uses as constants without declaring them (chasing-cars'
     # ``car5``); the parser makes every problem declare them as objects
     undeclared_constants: dict[str, Position] = field(default_factory=dict)
+    # functions the domain uses without declaring them (linear-race's max_speed);
+    # every problem must initialise them
+    implicit_functions: dict[str, Position] = field(default_factory=dict)
 
 
 # --------------------------------------------------------------------------

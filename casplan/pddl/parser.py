@@ -268,18 +268,21 @@ class _Body:
     """Reads conditions, expressions and effects against the declared symbols.
 
     ``env`` maps the variables in scope to their types; it holds ``?duration``
-    inside durative actions. ``undeclared`` collects the domain's uses of
-    undeclared constants; it is None in a problem, where they are errors."""
+    inside durative actions. ``undeclared`` and ``implicit`` collect the domain's
+    uses of undeclared constants and functions; they are None in a problem, where
+    such uses are errors."""
 
     def __init__(self, types: Mapping[str, str], predicates: Mapping[str, Parameters],
                  functions: Mapping[str, Parameters], objects: Mapping[str, str],
-                 warnings: _Warnings, undeclared: dict[str, Position] | None):
+                 warnings: _Warnings, undeclared: dict[str, Position] | None,
+                 implicit: dict[str, Position] | None = None):
         self.types = types
         self.predicates = predicates
         self.functions = functions
         self.objects = objects
         self.warnings = warnings
         self.undeclared = undeclared
+        self.implicit = implicit
         self.object_word = "object" if undeclared is None else "constant"
 
     # -- names
@@ -342,13 +345,29 @@ class _Body:
     def fluent(self, node: Node, env: Mapping[str, str]) -> Fluent:
         """``(f args)``, or a bare 0-ary function symbol ``f``."""
         if isinstance(node, Sym):
-            name = self.resolve("function", self.functions, node)
-            return Fluent(name, self._arguments("function", name, SList((node,), node.file, node.line,
-                                                                         node.col), env, self.functions))
+            node = SList((node,), node.file, node.line, node.col)
         if not len(node):
             raise _error("expected a function '(f ...)', found '()'", node)
-        name = self.resolve("function", self.functions, _sym(node[0], "a function name"))
+        name = self._function_name(node, env)
         return Fluent(name, self._arguments("function", name, node, env, self.functions))
+
+    def _function_name(self, node: SList, env: Mapping[str, str]) -> str:
+        """Tolerated: a domain may use a function it never declares (linear-race's
+        ``max_speed``, utc2's ``time``) when it is not a misspelling of a declared one;
+        it is declared from its first use, and every problem must initialise it."""
+        sym = _sym(node[0], "a function name")
+        if (self.implicit is None or self.lookup("function", self.functions, sym) is not None
+                or _typo_of(sym.text, self.functions)):
+            return self.resolve("function", self.functions, sym)
+        params = tuple((a.text, env[a.text]) if isinstance(a, Sym) and a.text in env
+                       else (f"?x{i}", self.objects.get(getattr(a, "text", ""), "object"))
+                       for i, a in enumerate(node[1:]))
+        self.functions[sym.text] = params
+        self.implicit[sym.text] = _position(sym)
+        self.warnings.once(f"implicit {sym.text}", f"undeclared function '{sym.text}' with "
+                           f"{len(params)} argument(s) is declared from this use; the problem "
+                           "must give its values", sym.where)
+        return sym.text
 
     # -- numeric expressions
 
@@ -542,7 +561,8 @@ def _domain(doc: Document) -> Domain:
     predicates = _signatures(declarations.get(":predicates"), types, warnings, "predicate")
     functions = _signatures(declarations.get(":functions"), types, warnings, "function")
     domain = Domain(name, doc.form.file, requirements, types, constants, predicates, functions)
-    body = _Body(types, predicates, functions, constants, warnings, domain.undeclared_constants)
+    body = _Body(types, predicates, functions, constants, warnings, domain.undeclared_constants,
+                 domain.implicit_functions)
     for key, section in keyed:
         if key in _OPERATORS:
             _OPERATORS[key](domain, section, body)
@@ -800,11 +820,12 @@ def _problem(doc: Document, domain: Domain) -> Problem:
     domain_name = _domain_reference(by_key.get(":domain"), domain, doc.form)
     objects = _object_list(_items(by_key.get(":objects")), domain.types, warnings, "object")
     _check_forward_constants(domain, objects, doc.form)
-    body = _Body(domain.types, domain.predicates, domain.functions, {**domain.constants, **objects},
-                 warnings, None)
+    body = _Body(domain.types, domain.predicates, dict(domain.functions),
+                 {**domain.constants, **objects}, warnings, None)
     problem = Problem(name, doc.form.file, domain_name, objects, set(), set(), {}, [], TRUE, [], None)
     for node in _items(by_key.get(":init")):
         _init_element(node, body, problem)
+    _check_implicit_functions(domain, problem, doc.form)
     if ":goal" not in by_key:
         raise _error("problem has no (:goal ...) section", doc.form)
     goal = by_key[":goal"]
@@ -834,6 +855,14 @@ def _check_forward_constants(domain: Domain, objects: Mapping[str, str], form: S
         if name not in objects:
             raise _error(f"the domain uses '{name}' (at {where}) without declaring it as a constant, "
                          "and this problem does not declare it as an object", form)
+
+
+def _check_implicit_functions(domain: Domain, problem: Problem, form: SList) -> None:
+    given = {f.name for f in problem.init_values}
+    for name, where in domain.implicit_functions.items():
+        if name not in given:
+            raise _error(f"the domain uses the function '{name}' (at {where}) without declaring "
+                         "it, and this problem gives it no value", form)
 
 
 def _domain_reference(section: SList | None, domain: Domain, form: SList) -> str:
@@ -894,9 +923,11 @@ def _init_literal(node: Node, body: _Body) -> AddEffect | DeleteEffect | Numeric
 
 
 def _undeclared_in_init(kind: str, body: _Body, node: Node) -> bool:
-    """Tolerated: facts and values of symbols the domain never declares (ENHSP
-    generators' ``(uptime gen_1)``) cannot matter; they are ignored with a warning.
-    A name that looks like a misspelling of a declared one is an error instead."""
+    """Tolerated: a value of a function the domain never declares (ENHSP generators'
+    ``(uptime gen_1)``, linear-race's ``(final_distance)``) declares it for this
+    problem, whose goal may use it; facts of undeclared predicates cannot matter and
+    are ignored. Both get a warning; a name that looks like a misspelling of a
+    declared one is an error instead."""
     sym = node if isinstance(node, Sym) else (node[0] if len(node) else None)
     if not isinstance(sym, Sym):
         return False
@@ -905,6 +936,12 @@ def _undeclared_in_init(kind: str, body: _Body, node: Node) -> bool:
         return False
     if _typo_of(sym.text, table):
         body.resolve(kind, table, sym)
+    if kind == "function":
+        table[sym.text] = tuple((f"?x{i}", body.objects.get(getattr(a, "text", ""), "object"))
+                                for i, a in enumerate(node[1:]))
+        body.warnings.once(f"init {sym.text}", f"undeclared function '{sym.text}' is declared "
+                           f"from its value in :init {_declared(table)}", sym.where)
+        return False
     body.warnings.once(f"init {sym.text}", f"undeclared {kind} '{sym.text}' in :init is ignored "
                        f"{_declared(table)}", sym.where)
     return True

@@ -7,15 +7,15 @@ fluents are folded into the conditions and expressions, which are simplified.
 """
 from __future__ import annotations
 
-from fractions import Fraction
 from itertools import product
 from typing import Iterable, Iterator
 
 from ..errors import CasplanError, UnsupportedError
 from ..pddl import ast
 from . import model
-from .expr import (FALSE, TRUE, And, Atom, Compare, Condition, DurationVar, Equal, Fluent, Not, Num,
-                   Op, Or, Quantified, compare_values, make_and, make_or, simplify, substitute)
+from .expr import (FALSE, TRUE, And, Atom, Compare, Condition, Equal, Fluent, Not, Num, Or,
+                   Quantified, compare_values, conjuncts, fluents_of, make_and, make_or, simplify,
+                   substitute)
 
 Binding = dict[str, str]
 
@@ -183,17 +183,13 @@ class Grounder:
     def bindings(self, params: ast.Parameters, precondition: Condition) -> Iterator[Binding]:
         """Parameter bindings consistent with the static atoms of the precondition,
         checked as soon as all their variables are bound."""
-        checks: list[tuple[int, Atom, bool]] = []
         position = {v: i for i, (v, _) in enumerate(params)}
-        for lit in _top_literals(precondition):
-            atom, positive = (lit.arg, False) if isinstance(lit, Not) else (lit, True)
-            if atom.name in self.fluent_predicates:
-                continue
-            depth = max((position.get(t, -1) for t in atom.args), default=-1)
-            checks.append((depth, atom, positive))
-        by_depth: dict[int, list[tuple[Atom, bool]]] = {}
-        for depth, atom, positive in checks:
-            by_depth.setdefault(depth, []).append((atom, positive))
+        by_depth: dict[int, list[Condition]] = {}
+        for c in conjuncts(precondition):
+            variables = self._static_variables(c)
+            if variables is not None:
+                depth = max((position.get(v, -1) for v in variables), default=-1)
+                by_depth.setdefault(depth, []).append(c)
         binding: Binding = {}
         if not self._static_ok(by_depth.get(-1, ()), binding):
             return
@@ -211,12 +207,24 @@ class Grounder:
             binding.pop(var, None)
         yield from extend(0)
 
-    def _static_ok(self, checks, binding: Binding) -> bool:
-        for atom, positive in checks:
-            args = tuple(self._term(t, binding) for t in atom.args)
-            if (args in self.static_by_predicate.get(atom.name, ())) != positive:
-                return False
-        return True
+    def _static_variables(self, c: Condition) -> set[str] | None:
+        """The variables of a static literal or of a comparison of static fluents
+        (decided once its variables are bound), or None for any other condition."""
+        if isinstance(c, Not) and isinstance(c.arg, Atom):
+            c = c.arg
+        if isinstance(c, Atom):
+            return None if c.name in self.fluent_predicates else set(c.args)
+        if isinstance(c, Compare):
+            fluents = fluents_of(c.left) | fluents_of(c.right)
+            if any(f.name in self.fluent_functions for f in fluents):
+                return None
+            return {a for f in fluents for a in f.args}
+        return None
+
+    def _static_ok(self, checks: Iterable[Condition], binding: Binding) -> bool:
+        """True when the static conditions hold; a comparison that reads a static
+        fluent the problem leaves undefined can never hold."""
+        return all(self.condition(c, binding) == TRUE for c in checks)
 
     def action(self, schema: ast.ActionSchema, binding: Binding):
         args = tuple(binding[v] for v, _ in schema.params)
