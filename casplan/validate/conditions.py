@@ -9,12 +9,13 @@ initialised is an error (``Undefined``), as in VAL.
 from __future__ import annotations
 
 import math
-from typing import Mapping
+from typing import Callable, Mapping
 
 from ..task.expr import (And, Atom, Compare, Condition, Expr, Fluent, Not, Op, Or,
                          _apply_float, compare_values, evaluate)
 
 SLACK = 1e-4
+Comparer = Callable[[Compare, float, float], bool]
 
 
 class Undefined(Exception):
@@ -41,10 +42,8 @@ def _ieee_value(expr: Expr, values, duration) -> float:
     if not isinstance(expr, Op):
         return value(expr, values, duration)
     args = [_ieee_value(a, values, duration) for a in expr.args]
-    if expr.op == "/" and args[1] == 0:
-        if args[0] == 0 or math.isnan(args[0]):
-            return math.nan
-        return math.copysign(math.inf, args[0]) * math.copysign(1.0, args[1])
+    if expr.op == "/":
+        return ieee_divide(*args)
     try:
         return _apply_float(expr.op, args)
     except OverflowError:
@@ -53,36 +52,51 @@ def _ieee_value(expr: Expr, values, duration) -> float:
         return math.nan
 
 
+def val_compare(c: Compare, left: float, right: float) -> bool:
+    """A comparison at a point, within VAL's slack."""
+    return compare_values(c.op, left, right, SLACK)
+
+
+def ieee_divide(a: float, b: float) -> float:
+    """``a / b`` with IEEE results for b = 0 (VAL computes with C doubles)."""
+    if b != 0:
+        return a / b
+    if a == 0 or math.isnan(a):
+        return math.nan
+    return math.copysign(math.inf, a) * math.copysign(1.0, b)
+
+
 def holds(cond: Condition, atoms, values: Mapping[Fluent, float],
-          duration: float | None = None) -> bool:
-    """Truth of a ground condition; ``Undefined`` if it reads an undefined fluent."""
+          duration: float | None = None, compare: Comparer = val_compare) -> bool:
+    """Truth of a ground condition; ``Undefined`` if it reads an undefined fluent.
+    ``compare`` decides a comparison from the values of its two sides."""
     if isinstance(cond, Atom):
         return cond in atoms
     if isinstance(cond, Compare):
-        return compare_values(cond.op, value(cond.left, values, duration),
-                              value(cond.right, values, duration), SLACK)
+        return compare(cond, value(cond.left, values, duration), value(cond.right, values, duration))
     if isinstance(cond, And):
-        return all(holds(c, atoms, values, duration) for c in cond.args)
+        return all(holds(c, atoms, values, duration, compare) for c in cond.args)
     if isinstance(cond, Or):
-        return any(holds(c, atoms, values, duration) for c in cond.args)
+        return any(holds(c, atoms, values, duration, compare) for c in cond.args)
     if isinstance(cond, Not):
-        return not holds(cond.arg, atoms, values, duration)
+        return not holds(cond.arg, atoms, values, duration, compare)
     raise TypeError(f"not a ground condition: {cond}")
 
 
-def holds_if_defined(cond: Condition, atoms, values) -> bool:
+def holds_if_defined(cond: Condition, atoms, values, compare: Comparer = val_compare) -> bool:
     """Truth of an event's or process's precondition; one that reads an undefined
     fluent is simply not triggered (as in VAL)."""
     try:
-        return holds(cond, atoms, values)
+        return holds(cond, atoms, values, compare=compare)
     except Undefined:
         return False
 
 
-def violated_part(cond: Condition, atoms, values, duration: float | None = None) -> Condition:
+def violated_part(cond: Condition, atoms, values, duration: float | None = None,
+                  compare: Comparer = val_compare) -> Condition:
     """The first conjunct of a false condition that is false: what to show the user."""
     if isinstance(cond, And):
         for c in cond.args:
-            if not holds(c, atoms, values, duration):
-                return violated_part(c, atoms, values, duration)
+            if not holds(c, atoms, values, duration, compare):
+                return violated_part(c, atoms, values, duration, compare)
     return cond

@@ -10,6 +10,12 @@ on itself or a cycle, or a rate that is not a polynomial) the ODE is integrated
 with an adaptive Dormand-Prince 5(4) method to a relative and absolute error of
 about 1e-10 per unit of time; conditions are then located by sampling and
 bisection.
+
+``casplan.task.dynamics`` derives the same polynomials symbolically, for the
+encoder; here they are built in floats from the values at the start of the
+interval, as VAL does, because the verdict on a condition that only touches
+its bound (a tank emptied exactly at the end of an action) depends on that
+rounding.
 """
 from __future__ import annotations
 
@@ -54,7 +60,6 @@ class Flow:
             value(f, self.start)   # raises Undefined for a fluent without a value
         self._read = tuple(sorted(read - set(self.changing), key=str))
         self.polys = self._solve_polynomially()
-        self._steps: list[tuple[float, list[float]]] | None = None
         if self.polys is None:
             self._integrate()
 
@@ -97,7 +102,7 @@ class Flow:
 
         self._field = field
         x = [self.start[f] for f in order]
-        t, h = 0.0, min(self.horizon, 1e-3) or 1e-3
+        t, h = 0.0, min(self.horizon, 1e-3)
         steps = [(0.0, x)]
         count = 0
         while t < self.horizon and count < MAX_STEPS:
@@ -113,14 +118,15 @@ class Flow:
                     break
             factor = 0.9 * (TOLERANCE * scale * max(h, 1e-12) / err) ** 0.2 if err > 0 else 4.0
             h *= min(4.0, max(0.1, factor))
+        if t < self.horizon:                      # blew up or too stiff: no values beyond
+            steps.append((self.horizon, [math.nan] * len(x)))
         self._steps = steps
+        self._times = [t for t, _ in steps]
+        self._cache: dict[float, list[float]] = {}
 
     def sample_times(self) -> list[float]:
         """Instants at which to sample a condition when looking for changes."""
-        if self.polys is not None or self._steps is None:
-            grid = []
-        else:
-            grid = [t for t, _ in self._steps]
+        grid = [] if self.polys is not None else list(self._times)
         n = 256
         grid += [self.horizon * i / n for i in range(n + 1)]
         return sorted(set(grid))
@@ -136,11 +142,13 @@ class Flow:
             for f, p in self.polys.items():
                 values[f] = p(t)
             return values
-        times = [s for s, _ in self._steps]
-        i = max(0, bisect.bisect_right(times, t) - 1)
-        t0, x = self._steps[i]
-        if t > t0:
-            x, _ = _dopri_step(self._field, x, t - t0)
+        x = self._cache.get(t)
+        if x is None:
+            i = max(0, bisect.bisect_right(self._times, t) - 1)
+            t0, x = self._steps[i]
+            if t > t0:
+                x, _ = _dopri_step(self._field, x, t - t0)
+            self._cache[t] = x
         values.update(zip(self.changing, x))   # the constants come after
         return values
 
@@ -152,8 +160,7 @@ class Flow:
         return lambda t: value(expr, self.at(t))
 
 
-def to_poly(expr: Expr, polys: Mapping[Fluent, Poly],
-            constants: Mapping[Fluent, float] | None = None) -> Poly | None:
+def to_poly(expr: Expr, polys: Mapping[Fluent, Poly], constants: Mapping[Fluent, float]) -> Poly | None:
     """``expr`` as a polynomial in time, fluents in ``polys`` being the changing
     ones and others read from ``constants``; None if it is not a polynomial."""
     if isinstance(expr, Num):
@@ -161,13 +168,11 @@ def to_poly(expr: Expr, polys: Mapping[Fluent, Poly],
     if isinstance(expr, Fluent):
         if expr in polys:
             return polys[expr]
-        if constants is None:
-            return None
         return Poly.of(value(expr, constants))
     if isinstance(expr, DurationVar):
         return None
     if not (fluents_of(expr) & polys.keys()):
-        return Poly.of(value(expr, constants or {}))
+        return Poly.of(value(expr, constants))
     args = [to_poly(a, polys, constants) for a in expr.args]
     if any(a is None for a in args):
         return None
@@ -190,7 +195,8 @@ def to_poly(expr: Expr, polys: Mapping[Fluent, Poly],
             out = out * a
         return out
     if op == "/" and args[1].degree == 0 and args[1].coeffs[0] != 0:
-        return args[0].scale(1.0 / args[1].coeffs[0])
+        divisor = args[1].coeffs[0]
+        return Poly.of(*(c / divisor for c in args[0].coeffs))
     if op == "^" and args[1].degree <= 0:
         n = args[1].coeffs[0] if args[1].coeffs else 0.0
         if n >= 0 and n == int(n):

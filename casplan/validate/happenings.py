@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from fractions import Fraction
 
+from ..errors import CasplanError
 from ..plan import Plan
 from ..task.expr import TRUE, Condition
 from ..task.model import DurativeAction, Effect, Task
@@ -65,7 +66,12 @@ def snaps_of(task: Task, plan: Plan) -> list[Snap]:
     snaps = [Snap("til", til, til.time) for til in task.timed_literals]
     for index, step in enumerate(plan.steps):
         op = task.operator(step.name)
+        if op is None:
+            raise CasplanError(f"the plan names an unknown action ({step.name})")
         if isinstance(op, DurativeAction):
+            if step.duration is None or step.duration < 0:
+                raise CasplanError(f"the durative action ({step.name}) at time {step.time} "
+                                   "needs a duration of at least 0")
             snaps.append(Snap("start", op, step.time, index, step.duration))
             snaps.append(Snap("end", op, step.time + step.duration, index, step.duration))
         else:

@@ -58,7 +58,7 @@ def _read_step(line: str, number: int, name: str, task: Task) -> PlanStep:
 
     match = _STEP.fullmatch(line)
     if match is None:
-        raise error(_diagnose(line), len(line) - len(line.lstrip()))
+        raise error(*_diagnose(line))
     time = Fraction(match["time"])
     if time < 0:
         raise error(f"negative time {match['time']}", match.start("time"))
@@ -86,16 +86,16 @@ def _read_step(line: str, number: int, name: str, task: Task) -> PlanStep:
     return PlanStep(time, action_name, duration, number)
 
 
-def _diagnose(line: str) -> str:
-    """Why a line is not a plan step, in the terms of the format."""
-    text = line.strip()
-    head = re.match(rf"({_NUMBER})?\s*(:)?\s*(\()?", text)
+def _diagnose(line: str) -> tuple[str, int]:
+    """Why a line is not a plan step, in the terms of the format, and where."""
+    indent = len(line) - len(line.lstrip())
+    head = re.compile(rf"({_NUMBER})?\s*(:)?\s*(\()?").match(line, indent)
     if not head.group(1):
-        return f"expected 'TIME: (action args) [duration]', got '{text}'"
+        return f"expected 'TIME: (action args) [duration]', got '{line.strip()}'", indent
     if not head.group(2):
-        return f"expected ':' after the time {head.group(1)}"
+        return f"expected ':' after the time {head.group(1)}", head.end(1)
     if not head.group(3):
-        return "expected '(' before the action name"
-    if text.count("(") != text.count(")"):
-        return "unbalanced parentheses in the plan step"
-    return f"cannot read the plan step '{text}'"
+        return "expected '(' before the action name", head.end(2)
+    if line.count("(") != line.count(")"):
+        return "unbalanced parentheses in the plan step", head.start(3)
+    return f"cannot read the plan step '{line.strip()}'", indent

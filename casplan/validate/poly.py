@@ -7,6 +7,7 @@ condition changes by root finding instead of by sampling.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 
@@ -54,9 +55,6 @@ class Poly:
                 out[i + j] += x * y
         return Poly.of(*out)
 
-    def scale(self, k: float) -> "Poly":
-        return Poly.of(*(k * c for c in self.coeffs))
-
     def power(self, n: int) -> "Poly":
         result = Poly.of(1.0)
         for _ in range(n):
@@ -84,6 +82,13 @@ def real_roots(p: Poly, lo: float, hi: float) -> list[float]:
         b, a = p.coeffs
         r = -b / a
         return [r] if lo <= r <= hi else []
+    if p.degree == 2:       # the closed form, evaluated as VAL does
+        c, b, a = p.coeffs
+        d = b * b - 4 * a * c
+        if d < 0:
+            return []
+        rs = sorted({(-b - math.sqrt(d)) / (2 * a), (-b + math.sqrt(d)) / (2 * a)})
+        return [r for r in rs if lo <= r <= hi]
     points = [lo] + real_roots(p.derivative(), lo, hi) + [hi]
     scale = max(abs(c) for c in p.coeffs) * max(1.0, abs(lo), abs(hi)) ** p.degree
     roots: list[float] = []

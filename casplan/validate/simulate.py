@@ -1,0 +1,324 @@
+"""Executing a plan under PDDL+ semantics as VAL does, to find its first flaw.
+
+The state (true atoms, fluent values) starts at the initial state at time 0.
+Before each happening the world evolves continuously: the rates of the running
+durative actions and active processes change the fluents (``flow``); an event
+fires at the first instant its precondition holds, a process starts or stops at
+the first instant its precondition changes, and each of those instants splits
+the evolution (``search``). The over-all conditions of running durative
+actions and the task's global invariants must hold throughout. At a happening,
+every member's condition is checked in the same state, the members must not
+interfere (``mutex``), and their effects are applied together; then events fire
+in cascade until none is enabled, an event never firing twice at one instant.
+The plan ends at its last happening, where the goal must hold.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+
+from ..plan import Plan
+from ..task.expr import (Compare, Condition, DurationVar, Fluent, Op, compare_values,
+                         comparisons_of, fluents_of, make_and)
+from ..task.model import TOTAL_TIME, Effect, Task
+from .conditions import (SLACK, Undefined, holds, holds_if_defined, ieee_divide, value,
+                         violated_part)
+from .flow import Flow, bind_duration
+from .happenings import Happening, Snap, happenings
+from .mutex import Member, find_conflict
+from .report import Report, TraceEntry, format_time, format_value
+from .search import first_interval, first_true, first_violation
+
+MAX_SWITCHES = 10_000      # events and process switches between two happenings
+
+
+def validate(task: Task, plan: Plan, tolerance: float = 0.01) -> Report:
+    """Check ``plan`` against ``task``; ``tolerance`` is VAL's ``-t``: snaps closer
+    than a tenth of it form one happening. CasplanError if a step names no action
+    of the task or a durative step has no duration."""
+    return Simulation(task).run(plan, happenings(task, plan, tolerance))
+
+
+class Failure(Exception):
+    def __init__(self, report: Report):
+        super().__init__(report.message)
+        self.report = report
+
+
+class Simulation:
+    def __init__(self, task: Task):
+        self.task = task
+        self.atoms = set(task.init_true)
+        self.values: dict[Fluent, float] = {f: float(v) for f, v in task.init_values.items()}
+        self.time: Fraction | float = Fraction(0)   # exact at happenings
+        self.running: dict[int, Snap] = {}          # plan step -> its start snap
+        self.active: dict = {}                       # active processes (ordered set)
+        self.fired: set = set()                      # events fired at this instant
+        self.switched: set = set()                   # processes switched by a flow at this instant
+        self.trace: list[TraceEntry] = []
+        self.global_names = {inv.name for inv in task.invariants}
+
+    # ------------------------------------------------------------------ run
+
+    def run(self, plan: Plan, points: list[Happening]) -> Report:
+        try:
+            self.record("initial state", ())
+            self.settle()
+            self.check_global_invariants()
+            for happening in points:
+                self.advance(happening.time)
+                self.apply(happening)
+                self.settle()
+                self.check_global_invariants()
+            if not holds(self.task.goal, self.atoms, self.values):
+                part = violated_part(self.task.goal, self.atoms, self.values)
+                self.fail("goal-not-satisfied",
+                          f"the goal is not satisfied at the end of the plan (time "
+                          f"{format_time(self.time)}): {self.explain(part)} is false",
+                          condition=part, source="goal")
+            return Report(True, message="plan valid", time=self.time,
+                          metric=self.metric(plan), state=dict(self.values), trace=self.trace)
+        except Failure as failure:
+            failure.report.trace = self.trace
+            return failure.report
+        except Undefined as undefined:
+            return Report(False, "undefined-value",
+                          f"the fluent {undefined.fluent} is read at time "
+                          f"{format_time(self.time)} but has no value",
+                          time=self.time, state=dict(self.values), trace=self.trace)
+
+    def metric(self, plan: Plan):
+        """VAL's final value: the metric, or the number of steps (plan steps and
+        timed initial literals) when the problem has none."""
+        if self.task.metric is None:
+            return len(plan.steps) + len(self.task.timed_literals)
+        if self.task.metric.expr == TOTAL_TIME:
+            return self.time
+        return value(self.task.metric.expr, {**self.values, TOTAL_TIME: float(self.time)})
+
+    # ------------------------------------------------------------------ time points
+
+    def move_to(self, time: Fraction | float) -> None:
+        if float(time) != float(self.time):
+            self.fired.clear()
+            self.switched.clear()
+        self.time = time
+
+    def apply(self, happening: Happening) -> None:
+        """Check and apply the snaps of one happening."""
+        self.move_to(happening.time)
+        for snap in happening.snaps:
+            self.check_snap(snap)
+        self.apply_together([self.member(s) for s in happening.snaps],
+                            [(s.effect, s.duration) for s in happening.snaps])
+        for snap in happening.snaps:
+            if snap.kind == "start":
+                self.running[snap.step] = snap
+            elif snap.kind == "end":
+                self.running.pop(snap.step, None)
+        self.record("happening", tuple(s.name for s in happening.snaps))
+
+    def check_snap(self, snap: Snap) -> None:
+        duration = None if snap.duration is None else float(snap.duration)
+        if not holds(snap.precondition, self.atoms, self.values, duration):
+            part = violated_part(snap.precondition, self.atoms, self.values, duration)
+            self.fail("precondition",
+                      f"the condition {self.explain(part)} of {snap.name} is false at time "
+                      f"{format_time(self.time)}", condition=part, source=snap.name)
+        if snap.kind == "start":
+            for constraint in snap.op.duration:
+                bound = value(constraint.value, self.values)
+                if not compare_values(constraint.op, duration, bound, SLACK):
+                    self.fail("duration",
+                              f"the duration {format_value(snap.duration)} of {snap.name} "
+                              f"violates {constraint} = {format_value(bound)} at time "
+                              f"{format_time(self.time)}",
+                              condition=Compare(constraint.op, DurationVar(), constraint.value),
+                              source=snap.name)
+
+    @staticmethod
+    def member(snap: Snap) -> Member:
+        reads = snap.precondition
+        if snap.kind == "start":
+            reads = make_and([reads] + [Compare(c.op, DurationVar(), c.value)
+                                        for c in snap.op.duration])
+        return Member(snap.name, reads, snap.effect)
+
+    def apply_together(self, members: list[Member],
+                       effects: list[tuple[Effect, Fraction | None]]) -> None:
+        """Apply simultaneous effects, computed on the state before any of them."""
+        conflict = find_conflict(members)
+        if conflict is not None:
+            self.fail("mutex", f"at time {format_time(self.time)}, {conflict.describe()}",
+                      source=conflict.first)
+        updates = []
+        for effect, duration in effects:
+            d = None if duration is None else float(duration)
+            for a in effect.numeric:
+                updates.append((a.op, a.fluent, value(a.value, self.values, d)))
+        for effect, _ in effects:
+            self.atoms.difference_update(effect.delete)
+        for effect, _ in effects:
+            self.atoms.update(effect.add)
+        for op, fluent, amount in updates:
+            if op == "assign":
+                self.values[fluent] = amount
+                continue
+            old = value(fluent, self.values)
+            self.values[fluent] = {"increase": old + amount, "decrease": old - amount,
+                                   "scale-up": old * amount,
+                                   "scale-down": ieee_divide(old, amount)}[op]
+
+    def settle(self) -> None:
+        """Fire the enabled events, in rounds, then start and stop processes."""
+        events = self.task.events
+        while True:
+            fired = [e for e in events if holds_if_defined(e.precondition, self.atoms, self.values)]
+            if not fired:
+                break
+            self.fire(fired)
+        self.update_processes()
+
+    def fire(self, fired: list) -> None:
+        for e in fired:
+            if e in self.fired:
+                self.fail("event-twice", f"the event ({e.name}) would fire a second time at "
+                          f"time {format_time(self.time)}", condition=e.precondition,
+                          source=f"({e.name})")
+        self.apply_together([Member(f"({e.name})", e.precondition, e.effect) for e in fired],
+                            [(e.effect, None) for e in fired])
+        self.fired.update(fired)
+        self.record("events", tuple(f"({e.name})" for e in fired))
+        for e in fired:
+            if holds_if_defined(e.precondition, self.atoms, self.values):
+                self.fail("event-twice", f"the event ({e.name}) does not falsify its "
+                          f"precondition {e.precondition} at time {format_time(self.time)}, "
+                          "so it would fire again at the same instant",
+                          condition=e.precondition, source=f"({e.name})")
+
+    def update_processes(self) -> None:
+        for p in self.task.processes:
+            if p not in self.switched:
+                self.switch(p, holds_if_defined(p.precondition, self.atoms, self.values))
+
+    def switch(self, process, on: bool) -> None:
+        if on and process not in self.active:
+            self.active[process] = None
+            self.record("process start", (f"({process.name})",))
+        elif not on and process in self.active:
+            del self.active[process]
+            self.record("process stop", (f"({process.name})",))
+
+    # ------------------------------------------------------------------ continuous change
+
+    def derivatives(self) -> dict:
+        parts: dict[Fluent, list] = {}
+        for snap in self.running.values():
+            for rate in snap.op.rates:
+                parts.setdefault(rate.fluent, []).append(bind_duration(rate.rate, snap.duration))
+        for process in self.active:
+            for rate in process.rates:
+                parts.setdefault(rate.fluent, []).append(rate.rate)
+        return {f: ps[0] if len(ps) == 1 else Op("+", tuple(ps)) for f, ps in parts.items()}
+
+    def advance(self, until: Fraction) -> None:
+        """Let the world evolve from the current time to the happening at ``until``."""
+        for _ in range(MAX_SWITCHES):
+            horizon = float(until) - float(self.time)
+            if horizon <= 0:
+                return
+            flow = Flow(self.values, self.derivatives(), horizon)
+            when, events, processes = self.next_switch(flow, horizon)
+            end = horizon if when is None else when
+            self.check_invariants(flow, end, until if when is None else float(self.time) + end)
+            self.values = flow.at(end)
+            if when is None:
+                self.move_to(until)
+                return
+            self.move_to(float(self.time) + when)
+            for process in processes:
+                self.switch(process, process not in self.active)
+                self.switched.add(process)
+            if events:
+                self.fire(events)
+            self.settle()
+            self.check_global_invariants()
+        self.fail("execution-failed", f"more than {MAX_SWITCHES} events and process switches "
+                  f"before time {format_time(until)}: the execution does not progress")
+
+    def next_switch(self, flow: Flow, horizon: float):
+        """The first instant in [0, horizon) at which events fire or processes start
+        or stop, with those events and processes."""
+        events, processes = [], []
+        if flow.changing:
+            for e in self.task.events:
+                t = first_true(e.precondition, self.atoms, flow, horizon)
+                if t is not None:
+                    events.append((t, e))
+            for p in self.task.processes:
+                t = first_interval(p.precondition, self.atoms, flow, horizon, p not in self.active)
+                if t is not None and not (t == 0 and p in self.switched):
+                    processes.append((t, p))
+        if not events and not processes:
+            return None, [], []
+        when = min(t for t, _ in events + processes)
+        close = 1e-12 * max(1.0, when)
+        return (when, [e for t, e in events if t - when <= close],
+                [p for t, p in processes if t - when <= close])
+
+    def check_invariants(self, flow: Flow, end: float, detected: Fraction | float) -> None:
+        """Over-all conditions and global invariants on the open interval (0, end)
+        of ``flow``; a violation is reported at ``detected``, the time point that
+        ends the interval (as VAL does)."""
+        if end <= 0:
+            return
+        start = float(self.time)
+        for source, condition in self.invariants():
+            found = first_violation(condition, self.atoms, flow, end)
+            if found is None:
+                continue
+            t, witness, part = found
+            kind = "global invariant" if source in self.global_names else "over-all condition"
+            self.fail("invariant",
+                      f"the {kind} {part} of {source} becomes false at time {start + t:.10g}"
+                      f"{self.values_of(part, flow.at(t))}; checked on the interval from "
+                      f"{format_time(self.time)} to {format_time(detected)}",
+                      time=detected, condition=part, source=source,
+                      interval=(self.time, detected), instant=start + t, values=flow.at(t))
+
+    def invariants(self):
+        for snap in self.running.values():
+            yield f"({snap.op.name})", snap.op.over_all
+        for inv in self.task.invariants:
+            yield inv.name, inv.condition
+
+    def check_global_invariants(self) -> None:
+        for inv in self.task.invariants:
+            if not holds(inv.condition, self.atoms, self.values):
+                part = violated_part(inv.condition, self.atoms, self.values)
+                self.fail("invariant", f"the invariant {self.explain(part)} of {inv.name} is "
+                          f"false at time {format_time(self.time)}", condition=part,
+                          source=inv.name)
+
+    # ------------------------------------------------------------------ reporting
+
+    def explain(self, cond: Condition) -> str:
+        """A condition with the current values of the fluents it reads."""
+        return f"{cond}{self.values_of(cond, self.values)}"
+
+    @staticmethod
+    def values_of(cond: Condition, values) -> str:
+        fluents = sorted({f for c in comparisons_of(cond)
+                          for f in fluents_of(c.left) | fluents_of(c.right)}, key=str)
+        shown = ", ".join(f"{f} = {format_value(values[f])}" if f in values else f"{f} undefined"
+                          for f in fluents)
+        return f" (where {shown})" if shown else ""
+
+    def record(self, what: str, names: tuple[str, ...]) -> None:
+        self.trace.append(TraceEntry(self.time, what, names, dict(self.values),
+                                     tuple(sorted(str(a) for a in self.atoms))))
+
+    def fail(self, category: str, message: str, *, time=None, condition=None, source=None,
+             interval=None, instant=None, values=None) -> None:
+        raise Failure(Report(False, category, message, self.time if time is None else time,
+                             condition, source, dict(self.values if values is None else values),
+                             interval=interval, instant=instant))

@@ -1,0 +1,4 @@
+(define (problem counter-1)
+  (:domain counter)
+  (:init (= (c) 0))
+  (:goal (done)))

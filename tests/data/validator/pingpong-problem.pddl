@@ -1,0 +1,4 @@
+(define (problem pingpong-1)
+  (:domain pingpong)
+  (:init)
+  (:goal (done)))
