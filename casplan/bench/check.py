@@ -15,17 +15,18 @@ from ..errors import CasplanError
 
 
 def verdict(domain: str, problem: str, plan_file: str, tolerance: float) -> dict:
-    """The validator's report on the plan, as plain data (the one call of its API here)."""
+    """The validator's report on the plan, as plain data (the one call of its API here):
+    verdict valid, invalid, or error (the validator could not decide)."""
     from ..task import load_task
     from ..validate import read_plan, validate
     task = load_task(domain, problem)
     try:
         plan = read_plan(Path(plan_file).read_text(), task)
     except CasplanError as error:
-        return {"valid": False, "category": "unreadable", "message": str(error), "metric": None}
+        return {"verdict": "invalid", "category": "unreadable", "message": str(error), "metric": None}
     report = validate(task, plan, tolerance)
     metric = None if report.metric is None else float(report.metric)
-    return {"valid": bool(report.valid), "category": report.category, "message": report.message,
+    return {"verdict": report.verdict, "category": report.category, "message": report.message,
             "metric": metric}
 
 

@@ -24,7 +24,8 @@ from fractions import Fraction
 from ..plan import Plan, PlanStep
 
 NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
-STEP = re.compile(rf"^\s*(?P<time>{NUMBER})\??\s*:\s*(?P<body>.*?)\s*(?:\[\s*(?P<duration>{NUMBER})\??\s*\])?\s*$")
+STEP = re.compile(rf"^\s*(?P<time>{NUMBER})\??\s*:\s*(?P<body>.*?)"
+                  rf"\s*(?:\[\s*(?P<duration>{NUMBER})\??\s*\])?\s*$")
 NYX_CALL = re.compile(r"^(?P<name>[^\s()]+)\((?P<args>[^()]*)\)$")
 NO_PLAN = ("no plan found", "problem unsolvable")   # SMTPlan+ and Nyx, ENHSP
 ENHSP_PLAN = "Found Plan:"
@@ -59,28 +60,30 @@ class Step:
 class Extracted:
     steps: tuple[Step, ...] | None     # None: the output holds no plan
     said_no_plan: bool                 # the planner said it found none
-    horizon: int | None = None         # from casplan's --json statistics, when given
+    horizon: int | None = None         # from casplan's --json output, when given
+    message: str = ""                  # ... and its word on the outcome
 
     def text(self) -> str:
         return "".join(step.line() + "\n" for step in self.steps or ())
 
     def plan(self) -> Plan:
         """As casplan's plan type, for its length and makespan."""
-        return Plan(tuple(PlanStep(Fraction(s.time), s.name, None if s.duration is None else Fraction(s.duration))
+        return Plan(tuple(PlanStep(Fraction(s.time), s.name, s.duration and Fraction(s.duration))
                           for s in self.steps or ()))
 
 
 def extract(output: str, vocabulary: Vocabulary) -> Extracted:
-    """The plan in a planner's standard output (casplan's ``--json`` object, or text)."""
+    """The plan in a planner's standard output: casplan's ``--json`` object (the plan's
+    text under ``text`` or ``plan``, the horizon under ``stats.horizon`` or ``steps``),
+    or text."""
     data = _json_object(output)
     if data is None:
         return _text_plan(output, vocabulary)
-    plan, horizon = data["plan"], (data.get("stats") or {}).get("horizon")
-    if plan is None:
-        return Extracted(None, False, horizon)
-    if isinstance(plan, list):                      # one step per item
-        plan = "\n".join(map(str, plan))
-    return Extracted(_text_plan(plan, vocabulary).steps or (), False, horizon)
+    text = next((data[key] for key in ("text", "plan") if isinstance(data.get(key), str)), None)
+    horizon = (data.get("stats") or {}).get("horizon", data.get("steps"))
+    steps = None if text is None else _text_plan(text, vocabulary).steps or ()
+    return Extracted(steps, False, horizon if isinstance(horizon, int) else None,
+                     str(data.get("message") or ""))
 
 
 def _json_object(output: str) -> dict | None:
@@ -96,7 +99,8 @@ def _json_object(output: str) -> dict | None:
 def _text_plan(output: str, vocabulary: Vocabulary) -> Extracted:
     lines = output.splitlines()                      # also splits on SMTPlan+'s bare '\r'
     block = _enhsp_block(lines)
-    steps = tuple(s for s in (_step(line, vocabulary) for line in (lines if block is None else block)) if s is not None)
+    found = (_step(line, vocabulary) for line in (lines if block is None else block))
+    steps = tuple(step for step in found if step is not None)
     said_no_plan = any(phrase in output.lower() for phrase in NO_PLAN)
     return Extracted(steps if steps or block is not None else None, said_no_plan and not steps)
 

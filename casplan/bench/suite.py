@@ -48,7 +48,7 @@ def instances(folders: list[str], only: str | None = None) -> list[Instance]:
         folder = resolve_folder(name)
         domain = folder / "domain.pddl"
         if not domain.is_file():
-            raise CasplanError(f"benchmark folder has no domain.pddl", str(folder))
+            raise CasplanError("benchmark folder has no domain.pddl", str(folder))
         problems = sorted(folder.glob("p*.pddl"), key=_natural)
         if only:
             problems = [p for p in problems if fnmatch.fnmatch(p.stem, only)]

@@ -1,0 +1,109 @@
+"""Find a plan for a PDDL+ domain and problem with the CASP encoding (clingo +
+clingo-lpx), validated by casplan's validator before it is printed.
+
+Horizons grow one step at a time (cumulative mode, --max-steps), or one horizon
+of K steps is solved (fixed mode, --steps K; no step of a plan is empty, so a
+plan with fewer happenings needs a smaller K). Progress per horizon goes to
+stderr. Exit status: 0 plan found, 1 no plan within the bound or the time
+limit, 2 bad or unsupported input."""
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+HELP = "find a validated plan for DOMAIN and PROBLEM"
+
+
+def configure(parser) -> None:
+    parser.add_argument("domain", help="PDDL+ domain file")
+    parser.add_argument("problem", help="PDDL+ problem file")
+    parser.add_argument("-o", "--output", metavar="PLAN", help="also write the plan to this file")
+    bound = parser.add_mutually_exclusive_group()
+    bound.add_argument("--steps", type=int, metavar="K",
+                       help="fixed mode: look for a plan of exactly K steps")
+    bound.add_argument("--max-steps", type=int, default=40, metavar="K",
+                       help="cumulative mode: try 1, 1+S, ... steps up to K (default 40)")
+    parser.add_argument("--step", type=int, default=1, metavar="S",
+                        help="horizon increment in cumulative mode (default 1)")
+    parser.add_argument("--time-limit", type=float, metavar="SECONDS", help="give up after this long")
+    parser.add_argument("--encoding", choices=("basic", "heur", "estim"), default=None,
+                        help="encoding variant (default: the fastest measured, see bench/RESULTS.md)")
+    parser.add_argument("--solver", choices=("lpx", "ezcsp"), default="lpx",
+                        help="lpx: clingo with the clingo-lpx theory propagating during search "
+                             "(default); ezcsp: the paper's generate-and-test (answer sets first, "
+                             "then each constraint system)")
+    parser.add_argument("--tolerance", type=float, default=0.01, metavar="T",
+                        help="VAL's -t: the plan is validated with it and interfering happenings "
+                             "are at least T apart (default 0.01)")
+    parser.add_argument("--no-symmetry", action="store_true",
+                        help="do not order interchangeable objects")
+    parser.add_argument("--stats", action="store_true", help="sizes and times of every stage on stderr")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+
+
+def run(args) -> int:
+    from ..errors import CasplanError
+    from ..planner import DEFAULT_VARIANT, PlannerOptions, plan
+    from ..task import load_task
+    output = Path(args.output) if args.output else None
+    if output is not None and output.resolve() in {Path(args.domain).resolve(),
+                                                   Path(args.problem).resolve()}:
+        raise CasplanError("refusing to overwrite an input file with the plan", args.output)
+    started = time.perf_counter()
+    task = load_task(args.domain, args.problem)
+    loaded = time.perf_counter() - started
+    options = PlannerOptions(variant=args.encoding or DEFAULT_VARIANT, solver=args.solver,
+                             steps=args.steps, max_steps=args.max_steps, step=args.step,
+                             time_limit=args.time_limit, tolerance=args.tolerance,
+                             symmetry=not args.no_symmetry)
+
+    def progress(p) -> None:
+        print(f"casplan: {p.steps} steps: ground {p.ground_time:.3f} s, solve "
+              f"{p.solve_time:.3f} s: {p.outcome}", file=sys.stderr)
+        if args.stats:
+            print("casplan:   " + ", ".join(f"{k} {v}" for k, v in p.stats.items()), file=sys.stderr)
+
+    result = plan(task, options, progress)
+    text = None
+    if result.plan is not None:
+        text = printed(task, result.plan, args.tolerance)
+    total = time.perf_counter() - started
+    if args.stats:
+        times = {"parse+ground": loaded, **result.times, "total": total}
+        print("casplan: times " + ", ".join(f"{k} {v:.4f} s" for k, v in times.items()),
+              file=sys.stderr)
+    if output is not None and text is not None:
+        output.write_text(text)
+    if args.json:
+        print(json.dumps(_as_json(result, text, loaded, total), indent=2))
+    elif text is not None:
+        sys.stdout.write(text)
+    else:
+        print(f"casplan: {result.message}", file=sys.stderr)
+    return 0 if text is not None else 1
+
+
+def printed(task, found, tolerance: float) -> str:
+    """The plan text, with enough digits that the text itself is valid."""
+    from ..errors import CasplanError
+    from ..planner import format_plan
+    from ..validate import read_plan, validate
+    for text in (format_plan(found), found.format(12)):
+        if validate(task, read_plan(text, task), tolerance).valid:
+            return text
+    raise CasplanError("the plan found is valid, but not once its times are printed in decimal")
+
+
+def _as_json(result, text, loaded: float, total: float) -> dict:
+    steps = None
+    if result.plan is not None:
+        steps = [{"time": float(s.time), "action": s.name,
+                  "duration": None if s.duration is None else float(s.duration)}
+                 for s in sorted(result.plan.steps, key=lambda s: s.time)]
+    return {"status": result.status, "message": result.message, "steps": result.steps,
+            "plan": steps, "text": text,
+            "progress": [{"steps": p.steps, "outcome": p.outcome, "ground": p.ground_time,
+                          "solve": p.solve_time, **p.stats} for p in result.progress],
+            "times": {"parse+ground": loaded, **result.times, "total": total}}

@@ -1,0 +1,229 @@
+% casplan: the domain-independent part of the CASP encoding of a PDDL+ task
+% (Balduccini, Magazzeni, Maratea, Leblanc, "PDDL+ Planning via Constraint Answer
+% Set Programming", section 3). The task itself is given as facts (see
+% casplan/encode/facts.py); numeric constraints are clingo-lpx theory atoms
+% `&sum{ ... } <= K`, which hold whenever the body of their rule holds.
+%
+% Steps. Step I is a state with a duration: it begins at tstart(I) and ends at
+% tend(I). Boolean fluents hold(F,I) are constant within it; a numeric fluent N
+% has the value v_initial(N,I) at its beginning and v_final(N,I) at its end.
+% Happenings (actions, snap actions of durative actions, events, timed initial
+% literals) occur at the end of a step; their effects hold from step I+1 on.
+% With the horizon at step T, the state reached after the happenings of step T
+% (holds(F,T+1), v_initial(N,T+1)) is where the goal is checked.
+%
+% Positions. A condition is required at a position of step I: `initial` (the
+% beginning of step I), `final` (its end, before the happenings) or `next` (after
+% the happenings, the beginning of step I+1).
+%
+% Program parts (multi-shot grounding): base = the task facts and step 0's start;
+% state(S) = what follows from the Boolean fluents of state S; step(T) = step T
+% and its happenings; check(T) = the goal and the end of the plan, switched on by
+% the external atom query(T) while T is the horizon.
+
+#program base.
+#show occurs/2.
+#show active/2.
+
+holds(F,0) :- init(F).
+&sum{ v_initial(N,0) } = P/Q :- init_value(N,P,Q).
+&sum{ tstart(0) } = 0.
+pending(K,0) :- til(K,_,_).
+undefined(N,0) :- uninitialised(N).
+
+
+#program state(s).
+
+% The Boolean part of the condition of a process or event holds in state s
+% (such conditions are conjunctions: disjunct 1 only).
+enabled(X,s) :- must(X,C), not blocked(X,s).
+blocked(X,s) :- must(X,C), pos(C,1,F), not holds(F,s).
+blocked(X,s) :- must(X,C), neg(C,1,F), holds(F,s).
+% a condition that reads an undefined fluent does not trigger (as in VAL)
+blocked(X,s) :- numcond(X,_,L,_), coef(L,N,_,_), undefined(N,s).
+
+
+#program step(t).
+
+% ------------------------------------------------------------------ time
+&sum{ tend(t); -tstart(t) } >= 0.
+&sum{ tstart(t); -tend(T0) } = 0 :- T0 = t-1, t > 0.
+
+% ------------------------------------------------------------------ conditions
+% A required condition is a disjunction (DNF): one disjunct K is chosen; its
+% Boolean literals are denials on the state of the position, its comparisons
+% become the linear constraints need(L,W,t).
+at(initial,t,t).  at(final,t,t).  at(next,t,t+1).
+1 { chosen(C,K,W,t) : disj(C,K) } 1 :- require(C,W,t).
+:- chosen(C,K,W,t), pos(C,K,F), at(W,t,I), not holds(F,I).
+:- chosen(C,K,W,t), neg(C,K,F), at(W,t,I), holds(F,I).
+need(L,W,t) :- chosen(C,K,W,t), num(C,K,L).
+% a fluent the problem leaves undefined must be assigned before it is read
+:- need(L,W,t), coef(L,N,_,_), at(W,t,I), undefined(N,I).
+
+% A linear constraint lin(L,Op,R,S) is  sum{ P/Q*N : coef(L,N,P,Q) } Op R/S  over
+% the numeric variables of its position.
+term(L,initial,t,v_initial(N,t),P,Q) :- need(L,initial,t), coef(L,N,P,Q).
+term(L,final,t,v_final(N,t),P,Q) :- need(L,final,t), coef(L,N,P,Q).
+term(L,next,t,v_initial(N,J),P,Q) :- need(L,next,t), coef(L,N,P,Q), J = t+1.
+&sum{ P/Q*X : term(L,W,t,X,P,Q) } <= R/S :- need(L,W,t), lin(L,le,R,S).
+&sum{ P/Q*X : term(L,W,t,X,P,Q) } >= R/S :- need(L,W,t), lin(L,ge,R,S).
+&sum{ P/Q*X : term(L,W,t,X,P,Q) } =  R/S :- need(L,W,t), lin(L,eq,R,S).
+
+% ------------------------------------------------------------------ planning module
+{ occurs(A,t) } :- action(A).
+{ occurs(start(D),t) } :- durative(D).
+
+% ------------------------------------------------------------------ durative actions
+% The copy of D started at step S is in progress from step S+1 until it ends.
+inprogr(D,S,t) :- open(D,S,T0), T0 = t-1.
+{ ends(D,S,t) } :- inprogr(D,S,t).
+occurs(end(D),t) :- ends(D,S,t).
+open(D,t,t) :- occurs(start(D),t).
+open(D,S,t) :- inprogr(D,S,t), not ends(D,S,t).
+% copies of one durative action do not overlap
+:- occurs(start(D),t), inprogr(D,S,t), not ends(D,S,t).
+active(D,t) :- inprogr(D,_,t).
+require(C,initial,t) :- inprogr(D,_,t), over_all(D,C).
+require(C,final,t) :- inprogr(D,_,t), over_all(D,C).
+% the duration: tend(t) - tend(S) (S: the start step, tend(S) its start time)
+% compared with an expression over the state in which D started
+&sum{ tend(t); -tend(S); P/Q*v_final(N,S) : coef(L,N,P,Q) } <= R/W :- ends(D,S,t), duration(D,L), lin(L,le,R,W).
+&sum{ tend(t); -tend(S); P/Q*v_final(N,S) : coef(L,N,P,Q) } >= R/W :- ends(D,S,t), duration(D,L), lin(L,ge,R,W).
+&sum{ tend(t); -tend(S); P/Q*v_final(N,S) : coef(L,N,P,Q) } =  R/W :- ends(D,S,t), duration(D,L), lin(L,eq,R,W).
+
+% ------------------------------------------------------------------ processes and events
+% Must semantics: when the Boolean part of its condition holds, a process is
+% active throughout the step, or one of its numeric conditions J is false
+% throughout; an event fires at the end of the step, or one of its conditions
+% stays false. For linear change, true (false) at both ends of a step means true
+% (false) throughout. numcond(X,J,L,Lc): condition J holds, as L at the start
+% of a step and as its closure Lc at the end; falsifier(X,J,L,Lc): likewise for
+% its negation. (Their bounds are where the validator sees them switch.)
+1 { active(P,t) ; is_false(P,J,t) : falsifier(P,J,_,_) } 1 :- process(P), enabled(P,t).
+need(L,initial,t) :- active(P,t), process(P), numcond(P,_,L,_).
+need(Lc,final,t) :- active(P,t), process(P), numcond(P,_,_,Lc).
+need(L,initial,t) :- is_false(X,J,t), falsifier(X,J,L,_).
+need(Lc,final,t) :- is_false(P,J,t), process(P), falsifier(P,J,_,Lc).
+
+1 { occurs(E,t) ; is_false(E,J,t) : falsifier(E,J,_,_) } 1 :- event(E), enabled(E,t).
+need(L,final,t) :- is_false(E,J,t), event(E), falsifier(E,J,L,_).
+need(Lc,final,t) :- occurs(E,t), event(E), numcond(E,_,_,Lc).
+% an event fires at the first instant its condition holds: either the step has
+% no duration (the happenings before made the condition true), or one of its
+% conditions is false until the end of the step
+1 { zero(t) ; triggered(E,J,t) : falsifier(E,J,_,_) } 1 :- occurs(E,t), event(E).
+need(L,initial,t) :- triggered(E,J,t), falsifier(E,J,L,_).
+need(Lc,final,t) :- triggered(E,J,t), falsifier(E,J,_,Lc).
+&sum{ tend(t); -tstart(t) } <= 0 :- zero(t).
+
+% ------------------------------------------------------------------ timed initial literals
+{ occurs(til(K),t) } :- pending(K,t).
+pending(K,J) :- pending(K,t), not occurs(til(K),t), J = t+1.
+&sum{ tend(t) } = P/Q :- occurs(til(K),t), til(K,P,Q).
+&sum{ tend(t) } <= P/Q :- pending(K,t), til(K,P,Q).
+
+% ------------------------------------------------------------------ invariants
+require(C,initial,t) :- invariant(C).
+require(C,final,t) :- invariant(C).
+
+% ------------------------------------------------------------------ happenings
+require(C,final,t) :- occurs(H,t), pre(H,C).
+planned(t) :- occurs(A,t), action(A).
+planned(t) :- occurs(start(D),t).
+planned(t) :- occurs(end(D),t).
+planned(t) :- occurs(til(K),t).
+% events happen in steps of their own; happenings in different steps are at
+% least a separation apart, so that VAL sees them as distinct (its mutex rule)
+:- occurs(E,t), event(E), planned(t).
+&sum{ tend(t); -tstart(t) } >= P/Q :- planned(t), separation(P,Q), t > 0.
+% happenings in one step must not interfere
+:- occurs(H1,t), occurs(H2,t), mutex(H1,H2).
+
+% Boolean effects (an add wins over a delete) and inertia
+holds(F,J) :- occurs(H,t), add(H,F), J = t+1.
+holds(F,J) :- holds(F,t), not deleted(F,t), J = t+1.
+deleted(F,t) :- occurs(H,t), del(H,F).
+
+% Numeric effects: v_initial(N,t+1) = sum{ P/Q*v_final(M,t) : effect_coef(X,M,P,Q) } + R/S
+written(N,t) :- occurs(H,t), effect(H,N,X).
+undefined(N,J) :- undefined(N,t), not assigned(N,t), J = t+1.
+assigned(N,t) :- occurs(H,t), effect(H,N,X), not effect_coef(X,N,_,_).
+:- occurs(H,t), effect(H,_,X), effect_coef(X,N,_,_), undefined(N,t).
+&sum{ v_initial(N,J); -v_final(N,t) } = 0 :- numeric(N), not written(N,t), J = t+1.
+&sum{ v_initial(N,J); -P/Q*v_final(M,t) : effect_coef(X,M,P,Q) } = R/S :-
+    occurs(H,t), effect(H,N,X), effect_const(X,R,S), J = t+1.
+
+% Continuous change: each active source S adds its contribution rate*duration;
+% a fluent no active source changes keeps its value (ab blocks the default).
+ab(N,t) :- active(S,t), rate(S,N,_,_).
+:- ab(N,t), undefined(N,t).
+&sum{ v_final(N,t); -v_initial(N,t) } = 0 :- numeric(N), not ab(N,t).
+&sum{ v_final(N,t); -v_initial(N,t); -v(contrib(N,S),t) : rate(S,N,_,_) } = 0 :- ab(N,t).
+&sum{ v(contrib(N,S),t); -P/Q*tend(t); P/Q*tstart(t) } = 0 :- active(S,t), rate(S,N,P,Q).
+&sum{ v(contrib(N,S),t) } = 0 :- ab(N,t), rate(S,N,_,_), not active(S,t).
+
+% ------------------------------------------------------------------ no empty steps
+% A step ends with a happening, or a process starts or stops there.
+happened(t) :- planned(t).
+happened(t) :- occurs(E,t), event(E).
+switched(t) :- active(P,t), process(P), not active(P,T0), T0 = t-1.
+switched(t) :- active(P,T0), process(P), not active(P,t), T0 = t-1.
+:- not happened(T0), not switched(t), T0 = t-1, t > 0.
+% The plan ends with a planned happening, possibly followed at once by events.
+settled(t) :- planned(t).
+settled(t) :- zero(t), occurs(E,t), event(E), settled(T0), T0 = t-1.
+
+% ------------------------------------------------------------------ estim
+% Variant estim: discrete fluents changed only by constant amounts are also
+% tracked as ASP integers val(N,I,V) (the value times scale(N,D)); a comparison
+% on one such fluent, test(L,N,Op,B), is then decided by the ASP search itself.
+val(N,J,V) :- val(N,t,V), not written(N,t), J = t+1.
+val(N,J,V) :- occurs(H,t), set(H,N,V), J = t+1.
+val(N,J,V+C) :- occurs(H,t), change(H,N,C), val(N,t,V), J = t+1.
+&sum{ v_initial(N,t) } = V/D :- val(N,t,V), scale(N,D).
+:- need(L,W,t), test(L,N,le,B), at(W,t,I), val(N,I,V), V > B.
+:- need(L,W,t), test(L,N,ge,B), at(W,t,I), val(N,I,V), V < B.
+:- need(L,W,t), test(L,N,eq,B), at(W,t,I), val(N,I,V), V != B.
+
+% ------------------------------------------------------------------ heur
+% Variant heur (with clingo's domain heuristic): try first to start at step 0
+% the happenings that every plan needs and that are applicable initially.
+#heuristic occurs(H,t) : landmark(H), t = 0. [10,true]
+
+% ------------------------------------------------------------------ symmetry
+% precedes(O1,O2): interchangeable objects; O2 is not used before O1 is.
+used(O,t) :- occurs(H,t), mentions(H,O).
+used_by(O,t) :- used(O,t).
+used_by(O,t) :- used_by(O,T0), T0 = t-1.
+:- precedes(O1,O2), used(O2,t), not used_by(O1,t).
+
+
+#program check(t).
+#external query(t).
+
+require(C,next,t) :- query(t), goal(C).
+require(C,next,t) :- query(t), invariant(C).
+:- query(t), open(D,S,t).
+:- query(t), pending(K,J), J = t+1.
+:- query(t), not settled(t).
+% no event is left to fire after the last happening
+1 { final_false(E,J,t) : falsifier(E,J,_,_) } 1 :- query(t), event(E), enabled(E,t+1).
+need(L,next,t) :- final_false(E,J,t), falsifier(E,J,L,_).
+
+
+#program expansion(x,i).
+% The validator found condition C false inside step i, at the instant
+% tstart(i) + P/Q * (tend(i) - tstart(i)): the fluents there become numeric
+% variables v_at(N,x) and C is required on them (paper, section 4), whenever
+% its source S (a durative action, or `invariant`) applies in step i.
+require_at(C,x) :- checkpoint(x,C,S,_,_), active(S,i).
+require_at(C,x) :- checkpoint(x,C,invariant,_,_).
+1 { chosen_at(C,K,x) : disj(C,K) } 1 :- require_at(C,x).
+:- chosen_at(C,K,x), pos(C,K,F), not holds(F,i).
+:- chosen_at(C,K,x), neg(C,K,F), holds(F,i).
+&sum{ v_at(N,x); -R/Q*v_initial(N,i); -P/Q*v_final(N,i) } = 0 :-
+    checkpoint(x,C,_,P,Q), num(C,_,L), coef(L,N,_,_), R = Q-P.
+&sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } <= R/S :- chosen_at(C,K,x), num(C,K,L), lin(L,le,R,S).
+&sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } >= R/S :- chosen_at(C,K,x), num(C,K,L), lin(L,ge,R,S).
+&sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } =  R/S :- chosen_at(C,K,x), num(C,K,L), lin(L,eq,R,S).

@@ -1,0 +1,250 @@
+"""Conditions and comparisons as facts: disjunctive normal forms over Boolean
+literals and linear constraints.
+
+A comparison ``left op right`` is read as ``sum(a_i * x_i) op k`` (the linear
+form of ``left - right``). Two readings are needed:
+
+- a *requirement* (precondition, invariant, goal) is encoded exactly; a strict
+  ``<`` becomes ``<= k - margin`` (clingo-lpx is run without its strict mode, so
+  every value it returns is a plain rational);
+- a *switch* (the condition of a process or event, under must semantics) is
+  where the validator sees the condition change. It compares with VAL's fixed
+  slack (``x > c`` holds from ``x > c - slack`` on), so the encoding puts the
+  switching points there too, with the truth value and its negation each given
+  as written and as closure (for the two ends of a step).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from itertools import product
+
+from ..errors import UnsupportedError
+from ..task.expr import (And, Atom, Compare, Condition, Fluent, Not, Or, linear_form,
+                         push_negation)
+from .names import Names, rational
+
+MAX_DISJUNCTS = 64
+
+# a Boolean literal (atom, positive?) or a comparison
+Literal = tuple[Atom, bool] | Compare
+
+
+@dataclass(frozen=True)
+class Linear:
+    """``sum(coeffs[x] * x) op bound`` with op in le, ge, eq."""
+    coeffs: tuple[tuple[Fluent, Fraction], ...]
+    op: str
+    bound: Fraction
+
+
+@dataclass(frozen=True)
+class Switch:
+    """One half-space of a process or event condition: holds (as written at the
+    start of a step, closed at its end) or is false (likewise)."""
+    true: Linear
+    true_closed: Linear
+    false: Linear
+    false_closed: Linear
+
+
+def linear(cmp: Compare) -> tuple[dict[Fluent, Fraction], Fraction] | None:
+    """``(coeffs, k)`` with ``cmp`` equivalent to ``coeffs . x  op  k``; None when
+    the comparison is constant; UnsupportedError when it is not linear."""
+    form = linear_form(cmp.difference())
+    if form is None:
+        raise UnsupportedError(f"the comparison {cmp} is not linear; non-linear "
+                               "conditions are not supported by the linear encoding")
+    coeffs, const = form
+    if not coeffs:
+        return None
+    return coeffs, -const
+
+
+def constant_truth(cmp: Compare) -> bool:
+    form = linear_form(cmp.difference())
+    value = form[1]
+    return {"<": value < 0, "<=": value <= 0, "=": value == 0, ">=": value >= 0,
+            ">": value > 0}[cmp.op]
+
+
+def requirement(cmp: Compare, margin: Fraction) -> Linear | bool:
+    """The exact linear constraint of a required comparison (or its constant truth)."""
+    form = linear(cmp)
+    if form is None:
+        return constant_truth(cmp)
+    coeffs, k = form
+    key = tuple(sorted(coeffs.items(), key=lambda i: str(i[0])))
+    op, bound = {"<": ("le", k - margin), "<=": ("le", k), "=": ("eq", k),
+                 ">=": ("ge", k), ">": ("ge", k + margin)}[cmp.op]
+    return Linear(key, op, bound)
+
+
+def switches(cmp: Compare, slack: Fraction, margin: Fraction) -> list[Switch] | bool:
+    """The half-spaces of a process or event comparison, at the validator's
+    switching points (``=`` is two half-spaces)."""
+    form = linear(cmp)
+    if form is None:
+        return constant_truth(cmp)
+    coeffs, k = form
+    key = tuple(sorted(coeffs.items(), key=lambda i: str(i[0])))
+
+    def lower(bound: Fraction, strict: bool) -> Switch:     # x >= bound (x > bound if strict)
+        return Switch(Linear(key, "ge", bound + margin if strict else bound),
+                      Linear(key, "ge", bound),
+                      Linear(key, "le", bound if strict else bound - margin),
+                      Linear(key, "le", bound))
+
+    def upper(bound: Fraction, strict: bool) -> Switch:     # x <= bound (x < bound if strict)
+        return Switch(Linear(key, "le", bound - margin if strict else bound),
+                      Linear(key, "le", bound),
+                      Linear(key, "ge", bound if strict else bound + margin),
+                      Linear(key, "ge", bound))
+
+    if cmp.op in (">", ">="):
+        return [lower(k - slack, cmp.op == ">")]
+    if cmp.op in ("<", "<="):
+        return [upper(k + slack, cmp.op == "<")]
+    return [lower(k - slack, False), upper(k + slack, False)]
+
+
+def dnf(cond: Condition) -> list[list[Literal]]:
+    """Disjunctive normal form of a ground condition (literals and comparisons)."""
+    def walk(c: Condition) -> list[list[Literal]]:
+        if isinstance(c, Atom):
+            return [[(c, True)]]
+        if isinstance(c, Not):
+            return [[(c.arg, False)]]
+        if isinstance(c, Compare):
+            return [[c]]
+        if isinstance(c, And):
+            out: list[list[Literal]] = [[]]
+            for part in c.args:
+                out = [a + b for a, b in product(out, walk(part))]
+                if len(out) > MAX_DISJUNCTS:
+                    raise UnsupportedError(f"the condition {cond} has too many disjuncts")
+            return out
+        if isinstance(c, Or):
+            return [d for part in c.args for d in walk(part)]
+        raise UnsupportedError(f"the condition {c} is not supported")
+    return walk(push_negation(cond))
+
+
+class ConditionFacts:
+    """Numbers conditions and linear constraints and writes their facts:
+    ``disj(C,K)``, ``pos(C,K,F)``, ``neg(C,K,F)``, ``num(C,K,L)``,
+    ``lin(L,Op,P,Q)`` and ``coef(L,N,P,Q)``."""
+
+    def __init__(self, names: Names, margin: Fraction, slack: Fraction,
+                 tracked: dict[Fluent, int] | None = None):
+        self.names = names
+        self.tracked = tracked or {}          # estim: fluent -> scale of its ASP value
+        self.margin = margin
+        self.slack = slack
+        self.lines: list[str] = []
+        self.lins: dict[Linear, int] = {}
+        self.conds: dict[Condition, int | None] = {}
+        self.never: set[int] = set()          # conditions with no disjunct
+        self.taken = 0                        # lines already handed out
+
+    def take_new(self) -> list[str]:
+        """The facts written since the last call."""
+        new, self.taken = self.lines[self.taken:], len(self.lines)
+        return new
+
+    def lin(self, linear: Linear) -> int:
+        known = self.lins.get(linear)
+        if known is not None:
+            return known
+        ident = self.lins[linear] = len(self.lins)
+        test = self.test(linear)
+        if test is not None:
+            self.lines.append(f"test({ident},{test}).")
+        else:
+            self.lines.append(f"lin({ident},{linear.op},{rational(linear.bound)}).")
+        for fluent, coeff in linear.coeffs:
+            self.lines.append(f"coef({ident},{self.fluent(fluent)},{rational(coeff)}).")
+        return ident
+
+    def test(self, linear: Linear) -> str | None:
+        """``N,Op,B`` when ``linear`` compares one tracked fluent with an integral
+        scaled bound (estim), else None."""
+        if len(linear.coeffs) != 1 or linear.coeffs[0][0] not in self.tracked:
+            return None
+        fluent, coeff = linear.coeffs[0]
+        bound = linear.bound / coeff * self.tracked[fluent]
+        if bound.denominator != 1:
+            return None
+        op = {"le": "ge", "ge": "le"}.get(linear.op, linear.op) if coeff < 0 else linear.op
+        return f"{self.fluent(fluent)},{op},{bound}"
+
+    def fluent(self, fluent: Fluent) -> str:
+        return self.names.term(fluent.name, fluent.args)
+
+    def atom(self, atom: Atom) -> str:
+        return self.names.term(atom.name, atom.args)
+
+    def condition(self, cond: Condition) -> int | None:
+        """The id of a required condition; None when it always holds (a condition
+        that never holds has an id with no disjunct)."""
+        if cond in self.conds:
+            return self.conds[cond]
+        disjuncts = []
+        for literals in dnf(cond):
+            kept = []
+            for lit in literals:
+                if isinstance(lit, Compare):
+                    req = requirement(lit, self.margin)
+                    if req is False:
+                        break
+                    if req is not True:
+                        kept.append(req)
+                else:
+                    kept.append(lit)
+            else:
+                if not kept:
+                    self.conds[cond] = None
+                    return None
+                disjuncts.append(kept)
+        ident = self.conds[cond] = len(self.conds)
+        self.lines.append(f"cond({ident}).")
+        if not disjuncts:
+            self.never.add(ident)
+        for k, kept in enumerate(disjuncts, 1):
+            self.lines.append(f"disj({ident},{k}).")
+            for lit in kept:
+                if isinstance(lit, Linear):
+                    self.lines.append(f"num({ident},{k},{self.lin(lit)}).")
+                else:
+                    atom, positive = lit
+                    self.lines.append(f"{'pos' if positive else 'neg'}({ident},{k},{self.atom(atom)}).")
+        return ident
+
+    def must(self, term: str, cond: Condition) -> bool:
+        """Facts for the condition of a process or event ``term``: its Boolean part
+        ``must(X,C)`` and its half-spaces ``numcond(X,J,L,Lc)`` and
+        ``falsifier(X,J,L,Lc)``. False when the condition can never hold."""
+        forms = dnf(cond)
+        if len(forms) != 1:
+            raise UnsupportedError(f"the condition {cond} of ({term}) is a disjunction; "
+                                   "processes and events need conjunctive conditions")
+        booleans: list[tuple[Atom, bool]] = []
+        halves: list[Switch] = []
+        for lit in forms[0]:
+            if isinstance(lit, Compare):
+                found = switches(lit, self.slack, self.margin)
+                if found is False:
+                    return False
+                if found is not True:
+                    halves.extend(found)
+            else:
+                booleans.append(lit)
+        ident = len(self.conds)
+        self.conds[("must", term)] = ident
+        self.lines.append(f"must({term},{ident}).")
+        for atom, positive in booleans:
+            self.lines.append(f"{'pos' if positive else 'neg'}({ident},1,{self.atom(atom)}).")
+        for j, half in enumerate(halves, 1):
+            self.lines.append(f"numcond({term},{j},{self.lin(half.true)},{self.lin(half.true_closed)}).")
+            self.lines.append(f"falsifier({term},{j},{self.lin(half.false)},{self.lin(half.false_closed)}).")
+        return True

@@ -1,0 +1,251 @@
+"""The task-specific part of the CASP encoding: a grounded task as facts for
+``base.lp`` (which documents every predicate).
+
+Also kept here: which ASP term stands for which operator, so that a plan can be
+read off an answer set.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+
+from ..errors import UnsupportedError
+from ..task.expr import Fluent, linear_form, uses_duration
+from ..task.model import DurativeAction, Effect, Task
+from .conditions import ConditionFacts, Linear
+from .interference import mutex_pairs
+from .names import Names, rational
+from .symmetry import interchangeable
+from .variants import landmarks, tracked_fluents
+
+BASE = Path(__file__).with_name("base.lp")
+VARIANTS = ("basic", "heur", "estim")
+
+
+@dataclass(frozen=True)
+class Options:
+    """How to encode. ``separation``: least time between two steps with planned
+    happenings (VAL's tolerance); ``slack``: the validator's comparison slack;
+    ``margin``: how far a strict requirement stays from its bound."""
+    variant: str = "basic"
+    separation: Fraction = Fraction(1, 100)
+    slack: Fraction = Fraction(1, 10_000)
+    margin: Fraction = Fraction(1, 100_000)
+    symmetry: bool = True
+
+
+@dataclass
+class Encoding:
+    """The facts of one task, the operators behind the happening terms, and the
+    condition numbering (refinements add conditions later)."""
+    task: Task
+    options: Options
+    facts: str
+    operators: dict[str, object]          # term -> Action | DurativeAction
+    conditions: ConditionFacts
+    terms: dict[str, str] = field(default_factory=dict)   # operator name -> term
+
+    def __post_init__(self) -> None:
+        self.terms = {op.name: term for term, op in self.operators.items()}
+
+    def program(self) -> str:
+        """The whole non-incremental-specific program text: base.lp and the facts."""
+        return BASE.read_text() + "\n#program base.\n" + self.facts
+
+
+def encode(task: Task, options: Options = Options()) -> Encoding:
+    """The facts describing ``task`` (UnsupportedError for what the linear
+    encoding cannot express)."""
+    return _FactWriter(task, options).run()
+
+
+class _FactWriter:
+    def __init__(self, task: Task, options: Options):
+        self.task = task
+        self.options = options
+        self.names = Names()
+        self.tracked = tracked_fluents(task, [options.margin, options.slack]) \
+            if options.variant == "estim" else {}
+        self.conds = ConditionFacts(self.names, options.margin, options.slack, self.tracked)
+        self.lines: list[str] = []
+        self.effects = 0
+        self.operators: dict[str, object] = {}
+
+    def run(self) -> Encoding:
+        task = self.task
+        out = self.lines
+        fluent = self.conds.fluent
+        out.append("% Boolean fluents true in the initial state")
+        out.extend(f"init({self.conds.atom(a)})." for a in sorted(task.init_true, key=str))
+        out.append("% numeric fluents and their initial values")
+        for f in task.fluents:
+            out.append(f"numeric({fluent(f)}).")
+            if f in task.init_values:
+                out.append(f"init_value({fluent(f)},{rational(task.init_values[f])}).")
+            else:
+                out.append(f"uninitialised({fluent(f)}).")
+            if f in self.tracked:
+                out.append(f"scale({fluent(f)},{self.tracked[f]}).")
+                if f in task.init_values:
+                    out.append(f"val({fluent(f)},0,{task.init_values[f] * self.tracked[f]}).")
+        out.append(f"separation({rational(self.options.separation)}).")
+        happenings: dict[str, tuple] = {}      # term -> (reads, effect) for interference
+        mentions: dict[str, tuple[str, ...]] = {}
+
+        out.append("% instantaneous actions")
+        for a in task.actions:
+            term = self.names.ground(a.name)
+            if not self.require("pre", term, a.precondition):
+                continue
+            out.append(f"action({term}).")
+            self.effect(term, a.effect)
+            self.operators[term] = a
+            happenings[term] = (a.precondition, a.effect)
+            mentions[term] = a.args
+
+        out.append("% durative actions")
+        for d in task.durative_actions:
+            term = self.names.ground(d.name)
+            start, end = f"start({term})", f"end({term})"
+            if not (self.require("pre", start, d.at_start) and self.require("pre", end, d.at_end)):
+                continue
+            out.append(f"durative({term}).")
+            self.require("over_all", term, d.over_all)
+            for dc in d.duration:
+                out.append(f"duration({term},{self.duration(dc)}).")
+            self.effect(start, d.start_effect)
+            self.effect(end, d.end_effect)
+            self.rates(term, d.rates)
+            self.operators[term] = d
+            happenings[start] = (d.at_start, d.start_effect, *[dc.value for dc in d.duration])
+            happenings[end] = (d.at_end, d.end_effect)
+            mentions[start] = d.args
+
+        out.append("% processes")
+        for p in task.processes:
+            term = self.names.ground(p.name)
+            if self.conds.must(term, p.precondition):
+                out.append(f"process({term}).")
+                self.rates(term, p.rates)
+
+        out.append("% events")
+        for e in task.events:
+            term = self.names.ground(e.name)
+            if self.conds.must(term, e.precondition):
+                out.append(f"event({term}).")
+                self.effect(term, e.effect)
+                happenings[term] = (e.precondition, e.effect)
+
+        out.append("% timed initial literals")
+        for k, til in enumerate(sorted(task.timed_literals, key=lambda t: t.time)):
+            term = f"til({k})"
+            out.append(f"til({k},{rational(til.time)}).")
+            self.effect(term, til.effect)
+            happenings[term] = (None, til.effect)
+
+        out.append("% invariants and goal")
+        for pred, cond in [("invariant", inv.condition) for inv in task.invariants] + [("goal", task.goal)]:
+            ident = self.conds.condition(cond)
+            if ident is not None:
+                out.append(f"{pred}({ident}).")
+
+        out.append("% happenings that interfere")
+        out.extend(f"mutex({a},{b})." for a, b in mutex_pairs(happenings))
+        if self.options.symmetry:
+            self.symmetry(mentions)
+        if self.options.variant == "heur":
+            out.append("% happenings every plan needs, applicable initially")
+            out.extend(f"landmark({'start(' + t + ')' if isinstance(op, DurativeAction) else t})."
+                       for op in landmarks(task) for t in [self.names.ground(op.name)])
+        facts = "\n".join(self.lines) + "\n% conditions and linear constraints\n" + \
+            "\n".join(self.conds.take_new()) + "\n"
+        return Encoding(task, self.options, facts, self.operators, self.conds)
+
+    # ------------------------------------------------------------------ parts
+
+    def require(self, pred: str, term: str, cond) -> bool:
+        """``pred(term,C)`` for a required condition; False if it never holds."""
+        ident = self.conds.condition(cond)
+        if ident is None:
+            return True
+        if ident in self.conds.never:
+            return False
+        self.lines.append(f"{pred}({term},{ident}).")
+        return True
+
+    def duration(self, dc) -> int:
+        """The duration constraint ``?duration op value`` as a lin over the start
+        state: tend(end) - tend(start) - value  op  0."""
+        if uses_duration(dc.value):
+            raise UnsupportedError(f"the duration constraint {dc} refers to ?duration")
+        form = linear_form(dc.value)
+        if form is None:
+            raise UnsupportedError(f"the duration constraint {dc} is not linear")
+        coeffs, const = form
+        margin = self.options.margin
+        op, bound = {"<": ("le", const - margin), "<=": ("le", const), "=": ("eq", const),
+                     ">=": ("ge", const), ">": ("ge", const + margin)}[dc.op]
+        key = tuple(sorted(((f, -c) for f, c in coeffs.items()), key=lambda i: str(i[0])))
+        return self.conds.lin(Linear(key, op, bound))
+
+    def effect(self, term: str, effect: Effect) -> None:
+        out = self.lines
+        out.extend(f"add({term},{self.conds.atom(a)})." for a in effect.add)
+        out.extend(f"del({term},{self.conds.atom(a)})." for a in effect.delete)
+        for assignment in effect.numeric:
+            coeffs, const = self.assignment(assignment)
+            x = self.effects = self.effects + 1
+            out.append(f"effect({term},{self.conds.fluent(assignment.fluent)},{x}).")
+            out.append(f"effect_const({x},{rational(const)}).")
+            out.extend(f"effect_coef({x},{self.conds.fluent(f)},{rational(c)})."
+                       for f, c in coeffs.items())
+            scale = self.tracked.get(assignment.fluent)
+            if scale is not None:
+                amount = linear_form(assignment.value)[1] * scale
+                kind = {"assign": "set", "increase": "change", "decrease": "change"}[assignment.op]
+                out.append(f"{kind}({term},{self.conds.fluent(assignment.fluent)},"
+                           f"{-amount if assignment.op == 'decrease' else amount}).")
+
+    @staticmethod
+    def assignment(a) -> tuple[dict[Fluent, Fraction], Fraction]:
+        """The new value of ``a.fluent`` as a linear form over the old state."""
+        if uses_duration(a.value):
+            raise UnsupportedError(f"the effect {a} refers to ?duration")
+        form = linear_form(a.value)
+        if form is None:
+            raise UnsupportedError(f"the effect {a} is not linear")
+        coeffs, const = dict(form[0]), form[1]
+        if a.op in ("increase", "decrease"):
+            sign = 1 if a.op == "increase" else -1
+            coeffs = {f: sign * c for f, c in coeffs.items()}
+            const = sign * const
+            coeffs[a.fluent] = coeffs.get(a.fluent, Fraction(0)) + 1
+        elif a.op in ("scale-up", "scale-down"):
+            if coeffs or (a.op == "scale-down" and const == 0):
+                raise UnsupportedError(f"the effect {a} is not linear")
+            coeffs = {a.fluent: const if a.op == "scale-up" else 1 / const}
+            const = Fraction(0)
+        return {f: c for f, c in coeffs.items() if c != 0}, const
+
+    def rates(self, term: str, rates) -> None:
+        for r in rates:
+            form = linear_form(r.rate) if not uses_duration(r.rate) else None
+            if form is None or form[0]:
+                raise UnsupportedError(f"the rate of change {r} of ({term}) is not a "
+                                       "constant; the linear encoding needs constant rates")
+            if form[1] != 0:
+                self.lines.append(f"rate({term},{self.conds.fluent(r.fluent)},{rational(form[1])}).")
+
+    def symmetry(self, mentions: dict[str, tuple[str, ...]]) -> None:
+        chains = interchangeable(self.task)
+        if not chains:
+            return
+        out = self.lines
+        out.append("% interchangeable objects, in the order of their first use")
+        members = {o for chain in chains for o in chain}
+        for chain in chains:
+            out.extend(f"precedes({self.names.ident(a)},{self.names.ident(b)})."
+                       for a, b in zip(chain, chain[1:]))
+        for term, args in mentions.items():
+            out.extend(f"mentions({term},{self.names.ident(o)})." for o in sorted(set(args) & members))

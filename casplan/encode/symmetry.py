@@ -1,0 +1,96 @@
+"""Interchangeable objects, for breaking symmetries between answer sets.
+
+Two objects are interchangeable when swapping their names maps the task onto
+itself: the initial state, static facts, goal, invariants, timed literals,
+metric and the set of ground operators (identical tanks of the generator). If
+every adjacent swap in a sequence of objects is such an automorphism, any plan
+can be renamed so that the objects are first used in that order, so the
+encoding may require it (see ``precedes`` in base.lp) without losing plans.
+"""
+from __future__ import annotations
+
+import dataclasses
+import re
+from collections import defaultdict
+from functools import lru_cache
+
+from ..task.expr import Atom, Fluent
+from ..task.model import Task
+
+
+def interchangeable(task: Task) -> list[tuple[str, ...]]:
+    """Chains of at least two interchangeable objects, each in natural order."""
+    mentions = _Mentions()
+    items = [*task.init_true, *task.static_true, *task.init_values.items(),
+             *task.static_values.items(), task.goal, *(i.condition for i in task.invariants),
+             *task.timed_literals, task.metric, *task.operators()]
+    present = set(items)
+    touching: dict[str, list] = defaultdict(list)
+    for item in items:
+        for o in mentions(item):
+            touching[o].append(item)
+    groups: dict[tuple, list[str]] = defaultdict(list)
+    for o, kind in task.objects.items():
+        groups[(kind, len(touching[o]))].append(o)
+    chains = []
+    for members in groups.values():
+        members.sort(key=_natural)
+        chain = members[:1]
+        for a, b in zip(members, members[1:]):
+            swap = {a: b, b: a}
+            if all(_rename(item, swap) in present for item in touching[a] + touching[b]):
+                chain.append(b)
+                continue
+            if len(chain) > 1:
+                chains.append(tuple(chain))
+            chain = [b]
+        if len(chain) > 1:
+            chains.append(tuple(chain))
+    return chains
+
+
+def _natural(name: str) -> list:
+    return [int(p) if p.isdigit() else p for p in re.split(r"(\d+)", name)]
+
+
+def _rename(x, swap: dict[str, str]):
+    """``x`` with the objects of ``swap`` exchanged (in atoms, fluents and ground
+    operator names and arguments)."""
+    if isinstance(x, (Atom, Fluent)):
+        return type(x)(x.name, tuple(swap.get(o, o) for o in x.args))
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        changes = {}
+        for f in dataclasses.fields(x):
+            value = getattr(x, f.name)
+            if f.name == "args" and isinstance(value, tuple) and all(isinstance(v, str) for v in value):
+                changes[f.name] = tuple(swap.get(o, o) for o in value)
+            elif f.name == "name" and hasattr(x, "schema"):
+                schema, *args = value.split()
+                changes[f.name] = " ".join([schema] + [swap.get(o, o) for o in args])
+            elif f.name not in ("schema", "name") and f.init:
+                changes[f.name] = _rename(value, swap)
+        return dataclasses.replace(x, **changes)
+    if isinstance(x, tuple):
+        return tuple(_rename(v, swap) for v in x)
+    return x
+
+
+class _Mentions:
+    """The objects a task item mentions anywhere (memoised over shared subtrees)."""
+
+    def __call__(self, item) -> frozenset[str]:
+        return self._walk(item)
+
+    @lru_cache(maxsize=None)
+    def _walk(self, x) -> frozenset[str]:
+        if isinstance(x, (Atom, Fluent)):
+            return frozenset(x.args)
+        if dataclasses.is_dataclass(x) and not isinstance(x, type):
+            out = frozenset(getattr(x, "args", ())) if hasattr(x, "schema") else frozenset()
+            for f in dataclasses.fields(x):
+                if f.name not in ("name", "schema", "args"):
+                    out |= self._walk(getattr(x, f.name))
+            return out
+        if isinstance(x, tuple):
+            return frozenset().union(*(self._walk(v) for v in x))
+        return frozenset()

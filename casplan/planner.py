@@ -1,0 +1,166 @@
+"""The planning loop: horizons, plan extraction, validation and expansion
+(the paper's "discretize and validate", section 4).
+
+For each horizon (number of steps) the encoding is solved; an answer set gives
+a timed plan, which casplan's validator checks. A plan it rejects because an
+invariant fails, or an event fires, between two steps is never reported: the
+step is expanded at the failing instant (new numeric variables for the fluents
+there, the violated condition as a constraint on them) and the horizon is
+solved again. No plan at a horizon means the next one is tried.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Callable
+
+from .encode.expansion import refinement
+from .encode.facts import Encoding, Options, encode
+from .plan import Plan, PlanStep
+from .task.model import DurativeAction, Task
+
+MAX_EXPANSIONS = 20
+DEFAULT_VARIANT = "estim"      # same as basic where no fluent is tracked; see bench/RESULTS.md
+
+
+@dataclass(frozen=True)
+class PlannerOptions:
+    variant: str = DEFAULT_VARIANT
+    solver: str = "lpx"              # 'lpx' (CASP) or 'ezcsp' (generate and test)
+    steps: int | None = None         # fixed mode: plans of exactly this many steps
+    max_steps: int = 40
+    step: int = 1                    # cumulative mode: horizons 1, 1+step, ...
+    time_limit: float | None = None
+    tolerance: float = 0.01          # VAL's -t, used to validate and to separate happenings
+    symmetry: bool = True
+
+
+@dataclass
+class Progress:
+    """What one solve call did (one line on stderr)."""
+    steps: int
+    outcome: str                     # 'plan', 'no plan', 'rejected: ...', 'timeout'
+    ground_time: float
+    solve_time: float
+    stats: dict = field(default_factory=dict)
+
+
+@dataclass
+class Result:
+    plan: Plan | None
+    status: str                      # 'plan', 'bound', 'timeout'
+    steps: int
+    message: str = ""
+    progress: list[Progress] = field(default_factory=list)
+    times: dict = field(default_factory=dict)
+    report: object = None
+
+
+class Deadline:
+    def __init__(self, seconds: float | None):
+        self.end = None if seconds is None else time.perf_counter() + seconds
+
+    def left(self) -> float | None:
+        return None if self.end is None else max(0.0, self.end - time.perf_counter())
+
+    def passed(self) -> bool:
+        return self.end is not None and time.perf_counter() >= self.end
+
+
+def horizons(options: PlannerOptions) -> list[int]:
+    if options.steps is not None:
+        return [options.steps]
+    return list(range(1, options.max_steps + 1, max(1, options.step)))
+
+
+def plan(task: Task, options: PlannerOptions = PlannerOptions(),
+         on_progress: Callable[[Progress], None] | None = None) -> Result:
+    """Search for a validated plan of ``task`` (UnsupportedError for tasks the
+    linear encoding cannot express)."""
+    from .validate import validate
+    deadline = Deadline(options.time_limit)
+    times: dict[str, float] = {}
+    started = time.perf_counter()
+    encoding = encode(task, Options(variant=options.variant,
+                                    separation=Fraction(str(options.tolerance)),
+                                    symmetry=options.symmetry))
+    times["encode"] = time.perf_counter() - started
+    solver = _solver(encoding, options)
+    times["setup"] = solver.setup_time
+    progress: list[Progress] = []
+
+    def note(p: Progress) -> None:
+        progress.append(p)
+        if on_progress:
+            on_progress(p)
+
+    last = 0
+    for steps in horizons(options):
+        last = steps
+        ground = solver.extend(steps - 1)
+        for _ in range(MAX_EXPANSIONS + 1):
+            if deadline.passed():
+                return Result(None, "timeout", steps, "time limit reached", progress, times)
+            status, answer, solve_time = solver.solve(deadline.left())
+            if status == "timeout":
+                note(Progress(steps, "timeout", ground, solve_time, solver.statistics()))
+                return Result(None, "timeout", steps, "time limit reached", progress, times)
+            if status == "unsat":
+                note(Progress(steps, "no plan", ground, solve_time, solver.statistics()))
+                break
+            found = extract(encoding, answer)
+            checked = time.perf_counter()
+            report = validate(task, found, options.tolerance)
+            times["validate"] = times.get("validate", 0.0) + time.perf_counter() - checked
+            if report.valid:
+                note(Progress(steps, "plan", ground, solve_time, solver.statistics()))
+                return Result(found, "plan", steps, "", progress, times, report)
+            note(Progress(steps, f"rejected ({report.category}: {report.message})", ground,
+                          solve_time, solver.statistics()))
+            started = time.perf_counter()
+            solver.refine(*refinement(encoding, answer, report, len(progress)))
+            ground = time.perf_counter() - started
+    if options.steps is not None:
+        return Result(None, "bound", last, f"no plan with {last} steps", progress, times)
+    return Result(None, "bound", last, f"no plan with at most {last} steps", progress, times)
+
+
+def _solver(encoding: Encoding, options: PlannerOptions):
+    if options.solver == "ezcsp":
+        from .solve.ezcsp import GenerateAndTest
+        return GenerateAndTest(encoding)
+    from .solve.lpx import IncrementalSolver
+    return IncrementalSolver(encoding, ["--heuristic=Domain"] if options.variant == "heur" else [])
+
+
+def extract(encoding: Encoding, answer) -> Plan:
+    """The timed plan of an answer set: planned happenings at the end times of
+    their steps; a durative action lasts from its start to its next end."""
+    tend = {int(k[5:-1]): v for k, v in answer.values.items() if k.startswith("tend(")}
+    starts, ends, actions = [], {}, []
+    for happening, step in answer.occurs():
+        if happening.name == "start":
+            starts.append((str(happening.arguments[0]), step))
+        elif happening.name == "end":
+            ends.setdefault(str(happening.arguments[0]), []).append(step)
+        elif str(happening) in encoding.operators:
+            actions.append((str(happening), step))
+    steps = [PlanStep(tend[s], encoding.operators[a].name) for a, s in actions]
+    for term, s in starts:
+        end = min(e for e in ends[term] if e > s)
+        op: DurativeAction = encoding.operators[term]
+        steps.append(PlanStep(tend[s], op.name, tend[end] - tend[s]))
+    return Plan(tuple(sorted(steps, key=lambda p: (p.time, p.name))))
+
+
+def format_plan(plan: Plan) -> str:
+    """The plan with the fewest decimals (at least 3) that give its exact times,
+    up to 9; the planner validates this text again before printing it."""
+    def digits(x: Fraction) -> int:
+        for d in range(3, 10):
+            if (x * 10**d).denominator == 1:
+                return d
+        return 9
+    d = max((digits(v) for s in plan.steps for v in (s.time, s.duration or Fraction(0))), default=3)
+    return plan.format(d)

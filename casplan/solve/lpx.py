@@ -1,0 +1,118 @@
+"""Solving the encoding with clingo and clingo-lpx, one horizon after another.
+
+The program is grounded incrementally (clingo's multi-shot solving): step T,
+the state after it and the goal check for horizon T are added to what was
+grounded for the shorter horizons; the external atom ``query(T)`` switches the
+goal check of horizon T on, and off again when the horizon grows. clingo-lpx's
+simplex propagates the linear constraints during the search, without its strict
+mode: the encoding has no strict constraints, so all values are exact rationals.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import clingo
+from clingo import ast
+from clingolpx import ClingoLPXTheory
+
+from ..encode.facts import BASE, Encoding
+
+
+@dataclass
+class Answer:
+    """An answer set with the values of its numeric variables."""
+    atoms: list[clingo.Symbol]
+    values: dict[str, Fraction]
+
+    def occurs(self) -> list[tuple[clingo.Symbol, int]]:
+        return [(a.arguments[0], a.arguments[1].number) for a in self.atoms
+                if a.name == "occurs"]
+
+
+@dataclass
+class Outcome:
+    """The result of solving one horizon."""
+    horizon: int
+    status: str                  # 'sat', 'unsat', 'timeout'
+    answer: Answer | None
+    ground_time: float
+    solve_time: float
+    stats: dict = field(default_factory=dict)
+
+
+class IncrementalSolver:
+    """clingo + clingo-lpx over growing horizons of one encoding."""
+
+    def __init__(self, encoding: Encoding, arguments: list[str] = ()):
+        self.theory = ClingoLPXTheory()
+        # bound propagation on changed rows: about twice as fast on baxter and the
+        # generator (measured with clingo-lpx's command line on printed programs)
+        self.theory.configure("propagate-bounds", "changed")
+        self.control = clingo.Control(["--warn=none", *arguments])
+        self.theory.register(self.control)
+        started = time.perf_counter()
+        with ast.ProgramBuilder(self.control) as builder:
+            ast.parse_string(BASE.read_text(), lambda stm: self.theory.rewrite_ast(stm, builder.add))
+        self.control.add("base", [], encoding.facts)    # plain facts: no theory atoms to rewrite
+        self.ground([("base", []), ("state", [0])])
+        self.setup_time = time.perf_counter() - started
+        self.horizon = -1            # the last step grounded
+        self.asked: int | None = None  # the horizon whose goal check is on
+        self.encoding = encoding
+
+    def extend(self, horizon: int, parts: list[tuple[str, list[int]]] = ()) -> float:
+        """Ground up to step ``horizon``, plus extra program parts; grounding time."""
+        started = time.perf_counter()
+        while self.horizon < horizon:
+            t = self.horizon = self.horizon + 1
+            self.ground([("step", [t]), ("state", [t + 1]), ("check", [t])])
+        if parts:
+            self.ground(parts)
+        if self.asked is not None and self.asked != horizon:
+            self.control.assign_external(_query(self.asked), False)
+        self.control.assign_external(_query(horizon), True)
+        self.asked = horizon
+        self.theory.prepare(self.control)
+        return time.perf_counter() - started
+
+    def ground(self, parts: list[tuple[str, list[int]]]) -> None:
+        self.control.ground([(name, [clingo.Number(a) for a in args]) for name, args in parts])
+
+    def refine(self, text: str, parts: list[tuple[str, list[int]]]) -> None:
+        """Add program text and ground its parts at the current horizon."""
+        with ast.ProgramBuilder(self.control) as builder:
+            ast.parse_string(text, lambda stm: self.theory.rewrite_ast(stm, builder.add))
+        self.extend(self.asked, parts)
+
+    def solve(self, timeout: float | None = None) -> tuple[str, Answer | None, float]:
+        """Search for one answer set: ('sat', answer) or ('unsat' | 'timeout', None)."""
+        started = time.perf_counter()
+        found: list[Answer] = []
+
+        def on_model(model: clingo.Model) -> bool:
+            self.theory.on_model(model)
+            values = {str(k): Fraction(v.string) for k, v in self.theory.assignment(model.thread_id)}
+            found.append(Answer(model.symbols(shown=True), values))
+            return False
+
+        with self.control.solve(on_model=on_model, async_=True) as handle:
+            if not handle.wait(timeout if timeout is not None else -1):
+                handle.cancel()
+                return "timeout", None, time.perf_counter() - started
+            handle.get()
+        elapsed = time.perf_counter() - started
+        return ("sat", found[0], elapsed) if found else ("unsat", None, elapsed)
+
+    def statistics(self) -> dict:
+        stats = self.control.statistics
+        lp = stats.get("problem", {}).get("lp", {})
+        solving = stats.get("solving", {}).get("solvers", {})
+        return {"atoms": int(lp.get("atoms", 0)), "rules": int(lp.get("rules", 0)),
+                "choices": int(solving.get("choices", 0)),
+                "conflicts": int(solving.get("conflicts", 0))}
+
+
+def _query(horizon: int) -> clingo.Symbol:
+    return clingo.Function("query", [clingo.Number(horizon)])

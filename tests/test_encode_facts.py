@@ -1,0 +1,127 @@
+"""The CASP encoding of hand-built tasks: the facts, the single-shot program
+(run by clingo-lpx as it is printed) and the EZCSP syntax."""
+from fractions import Fraction
+
+import pytest
+
+from casplan.encode.facts import Options, encode
+from casplan.encode.program import single_shot
+from casplan.encode.symmetry import interchangeable
+from casplan.errors import UnsupportedError
+from casplan.task.expr import TRUE, And, Atom, Compare, Fluent, Not, num
+from casplan.task.model import (NO_EFFECT, Action, Assignment, DurationConstraint,
+                                DurativeAction, Effect, Event, Process, Rate, Task)
+
+FUEL = Fluent("fuellevel", ("gen",))
+TANKS = ("tank1", "tank2", "tank3")
+
+
+def generator_task(fuel=960, tanks=TANKS) -> Task:
+    """generator-linear by hand: generate (1000, fuel -1/t, over all fuel >= 0) and
+    refuel per tank (10, +2/t, at start available, over all fuel < capacity 1000)."""
+    generate = DurativeAction(
+        "generate gen", "generate", ("gen",), (DurationConstraint("=", num(1000)),),
+        TRUE, Compare(">=", FUEL, num(0)), TRUE, NO_EFFECT,
+        Effect(add=(Atom("generator-ran"),)), (Rate(FUEL, num(-1)),))
+    refuels = tuple(DurativeAction(
+        f"refuel gen {t}", "refuel", ("gen", t), (DurationConstraint("=", num(10)),),
+        Atom("available", (t,)), Compare("<", FUEL, num(1000)), TRUE,
+        Effect(add=(Atom("refueling", ("gen",)),), delete=(Atom("available", (t,)),)),
+        Effect(delete=(Atom("refueling", ("gen",)),)), (Rate(FUEL, num(2)),)) for t in tanks)
+    available = frozenset(Atom("available", (t,)) for t in tanks)
+    task = Task("generator", "hand", "-", "-", {"gen": "generator", **{t: "tank" for t in tanks}},
+                tuple(sorted(available | {Atom("generator-ran"), Atom("refueling", ("gen",))}, key=str)),
+                (FUEL,), available, {FUEL: Fraction(fuel)}, (), (generate, *refuels), (), (), (), (),
+                goal=Atom("generator-ran"))
+    task.fluent_class = {FUEL: "continuous"}
+    return task
+
+
+def car_task() -> Task:
+    """The car: process moving (v' = a, d' = v), accelerate/decelerate, an event."""
+    a, v, d = Fluent("a"), Fluent("v"), Fluent("d")
+    running = Atom("running")
+    moving = Process("moving", "moving", (), running, (Rate(v, a), Rate(d, v)))
+    accelerate = Action("accelerate", "accelerate", (), And((running, Compare("<", a, num(1)))),
+                        Effect(numeric=(Assignment("increase", a, num(1)),)))
+    explode = Event("engineexplode", "engineexplode", (), And((running, Compare(">=", v, num(100)))),
+                    Effect(delete=(running,)))
+    stop = Action("stop", "stop", (), And((Compare("=", v, num(0)), Compare(">=", d, num(30)))),
+                  Effect(add=(Atom("goal_reached"),)))
+    task = Task("car", "hand", "-", "-", {}, (running, Atom("goal_reached")), (a, d, v),
+                frozenset({running}), {a: Fraction(0), v: Fraction(0), d: Fraction(0)},
+                (accelerate, stop), (), (moving,), (explode,), (), (), goal=Atom("goal_reached"))
+    task.fluent_class = {a: "discrete", v: "continuous", d: "continuous"}
+    return task
+
+
+def test_facts_describe_the_generator():
+    facts = encode(generator_task()).facts
+    for fact in ("durative(generate(gen)).", "init_value(fuellevel(gen),960,1).",
+                 "rate(generate(gen),fuellevel(gen),-1,1).", "rate(refuel(gen,tank2),fuellevel(gen),2,1).",
+                 "add(end(generate(gen)),generator_ran).", "del(start(refuel(gen,tank1)),available(tank1)).",
+                 "mutex(end(refuel(gen,tank1)),start(refuel(gen,tank2))).",
+                 "precedes(tank1,tank2).", "precedes(tank2,tank3)."):
+        assert fact in facts
+    # over all (< fuel 1000) is required exactly, with the margin for the strict <
+    assert "lin(2,le,99999999,100000)." in facts
+
+
+def test_identical_tanks_are_interchangeable_and_different_ones_are_not():
+    assert interchangeable(generator_task()) == [TANKS]
+    task = generator_task()
+    task.init_true = frozenset({Atom("available", ("tank1",)), Atom("available", ("tank3",))})
+    assert interchangeable(task) == [("tank1", "tank3")]    # tank2 is not available
+    assert "precedes" not in encode(generator_task(), Options(symmetry=False)).facts
+
+
+def test_rates_that_are_fluents_are_not_linear():
+    with pytest.raises(UnsupportedError, match="not a constant"):
+        encode(car_task())
+
+
+def test_must_semantics_switch_where_the_validator_does():
+    """The event's v >= 100 switches at 100 - slack (VAL's comparisons have a 1e-4 slack)."""
+    task = car_task()
+    task.processes = ()
+    facts = encode(task).facts
+    assert "numcond(engineexplode,1," in facts and "falsifier(engineexplode,1," in facts
+    assert "lin(" in facts and "999999,10000)." in facts      # 99.9999
+
+
+def _solve_single_shot(text: str):
+    import clingo
+    from clingo import ast
+    from clingolpx import ClingoLPXTheory
+    theory = ClingoLPXTheory()
+    control = clingo.Control(["--warn=none"])
+    theory.register(control)
+    with ast.ProgramBuilder(control) as builder:
+        ast.parse_string(text, lambda stm: theory.rewrite_ast(stm, builder.add))
+    control.ground([("base", [])])
+    theory.prepare(control)
+    found = []
+
+    def on_model(model):
+        theory.on_model(model)
+        found.append(({str(s) for s in model.symbols(shown=True)},
+                      {str(k): Fraction(v.string) for k, v in theory.assignment(model.thread_id)}))
+    control.solve(on_model=on_model)
+    return found
+
+
+def test_the_printed_program_runs_in_clingo_lpx():
+    encoding = encode(generator_task())
+    assert _solve_single_shot(single_shot(encoding, 2)) == []          # too few steps
+    [(atoms, values)] = _solve_single_shot(single_shot(encoding, 3))[:1]
+    assert "occurs(start(generate(gen)),0)" in atoms
+    assert values["tend(2)"] - values["tend(0)"] == 1000 or values["tend(2)"] - values["tend(1)"] == 1000
+
+
+def test_ezcsp_syntax():
+    from casplan.encode.ezcsp import ezcsp
+    text = ezcsp(encode(generator_task()), 2)
+    assert text.splitlines()[1] == "cspdomain(r)."
+    assert "cspvar(tend(1))." in text
+    assert "required(tend(1) - (tstart(1)) >= 0)." in text
+    assert not [line for line in text.splitlines() if line.startswith("&sum")]

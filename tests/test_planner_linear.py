@@ -1,0 +1,126 @@
+"""`casplan plan` end to end on small instances of the linear benchmark folders;
+every plan is checked again with casplan's validator, from its printed text."""
+import json
+import re
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from casplan.planner import PlannerOptions, format_plan, plan
+from casplan.task import load_task
+from casplan.validate import read_plan, validate
+from tests.corpus import BENCHMARKS, SCALED
+from tests.test_encode_facts import generator_task
+
+
+def solve(folder, problem, root=BENCHMARKS, **options):
+    task = load_task(root / folder / "domain.pddl", root / folder / f"{problem}.pddl")
+    return task, plan(task, PlannerOptions(time_limit=60, **options))
+
+
+def assert_valid(task, result):
+    assert result.status == "plan", result.message
+    text = format_plan(result.plan)
+    assert validate(task, read_plan(text, task), 0.01).valid, text
+
+
+@pytest.mark.parametrize("folder,problem", [
+    ("generator-linear", "p01"), ("generator-linear", "p04"), ("generator-linear-dino", "p02"),
+    ("solar-rover", "p01"), ("baxter", "p01"), ("sleeping-beauty", "p01"), ("sleeping-beauty", "p02"),
+])
+def test_plans_are_valid(folder, problem):
+    assert_valid(*solve(folder, problem))
+
+
+@pytest.mark.parametrize("variant", ["basic", "heur", "estim"])
+def test_every_variant_plans(variant):
+    assert_valid(*solve("generator-linear", "p03", variant=variant))
+
+
+def test_generate_and_test_solver():
+    task, result = solve("generator-linear", "p02", solver="ezcsp")
+    assert_valid(task, result)
+
+
+def test_fixed_mode_solves_one_horizon():
+    task, result = solve("generator-linear", "p02", steps=3)
+    assert_valid(task, result)
+    assert [p.steps for p in result.progress] == [3]
+    assert solve("generator-linear", "p02", steps=2)[1].message == "no plan with 2 steps"
+
+
+def test_hand_built_task():
+    task = generator_task(fuel=940)
+    result = plan(task, PlannerOptions(time_limit=30))
+    assert result.status == "plan" and validate(task, result.plan, 0.01).valid
+    assert len(result.plan.steps) == 4           # generate and all three refuels
+
+
+@pytest.mark.parametrize("folder", ["generator-linear-enhsp", "generator-linear-patty",
+                                    "generator-linear-processes-nyx"])
+def test_folders_without_a_plan_under_val_semantics(folder):
+    """These need the fuel to last exactly (1000 - 20N + 20N): with VAL's plan end
+    (the last action) and its 1e-4 slack on event conditions no plan exists; the
+    planner says so within its bound."""
+    task, result = solve(folder, "p01", max_steps=6)
+    assert result.status == "bound" and result.message == "no plan with at most 6 steps"
+
+
+@pytest.mark.slow
+def test_scaled_generator_32_tanks():
+    assert_valid(*solve("generator-linear", "p32", root=SCALED))
+
+
+def casplan(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "casplan", *map(str, args)],
+                          capture_output=True, text=True, timeout=120, **kw)
+
+
+def test_no_plan_is_reported_quickly(tmp_path):
+    folder = BENCHMARKS / "generator-linear"
+    problem = tmp_path / "p01.pddl"
+    # a refuel adds 10 net over its 10 units of time, more than a capacity of 5 allows
+    text = re.sub(r"\(capacity gen\)\s+1000", "(capacity gen) 5", (folder / "p01.pddl").read_text())
+    assert "(capacity gen) 5" in text
+    problem.write_text(text)
+    done = casplan("plan", folder / "domain.pddl", problem, "--max-steps", 5, "--time-limit", 20)
+    assert done.returncode == 1
+    assert "no plan with at most 5 steps" in done.stderr and done.stdout == ""
+
+
+def test_command_line(tmp_path):
+    folder = BENCHMARKS / "generator-linear"
+    out = tmp_path / "plan.txt"
+    done = casplan("plan", folder / "domain.pddl", folder / "p02.pddl", "-o", out, "--stats")
+    assert done.returncode == 0 and out.read_text() == done.stdout
+    assert done.stdout.startswith("0.000: (generate gen) [1000.000]")
+    assert "3 steps" in done.stderr and "times" in done.stderr
+    done = casplan("validate", folder / "domain.pddl", folder / "p02.pddl", out, "-t", "0.01")
+    assert done.returncode == 0, done.stdout
+    done = casplan("plan", folder / "domain.pddl", folder / "p02.pddl", "--json")
+    assert json.loads(done.stdout)["status"] == "plan"
+
+
+def test_output_never_overwrites_an_input(tmp_path):
+    folder = tmp_path / "g"
+    shutil.copytree(BENCHMARKS / "generator-linear", folder)
+    done = casplan("plan", folder / "domain.pddl", folder / "p01.pddl", "-o", folder / "p01.pddl")
+    assert done.returncode == 2 and "refusing to overwrite" in done.stderr
+    assert "generator" in (folder / "p01.pddl").read_text()
+
+
+def test_unsupported_task_is_a_one_line_error():
+    folder = BENCHMARKS / "car-linear"
+    done = casplan("plan", folder / "domain.pddl", folder / "p01.pddl")
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "not a constant" in done.stderr
+
+
+def test_encode_command():
+    folder = BENCHMARKS / "generator-linear"
+    done = casplan("encode", folder / "domain.pddl", folder / "p01.pddl", "--steps", 3)
+    assert done.returncode == 0 and "#program base." in done.stdout and "&sum{" in done.stdout
+    done = casplan("encode", folder / "domain.pddl", folder / "p01.pddl", "--steps", 3, "--format", "ezcsp")
+    assert done.returncode == 0 and "cspdomain(r)." in done.stdout and "required(" in done.stdout
