@@ -28,7 +28,7 @@ DEFAULT_VARIANT = "estim"      # same as basic where no fluent is tracked; see b
 class PlannerOptions:
     variant: str = DEFAULT_VARIANT
     solver: str = "lpx"              # 'lpx' (CASP) or 'ezcsp' (generate and test)
-    steps: int | None = None         # fixed mode: plans of exactly this many steps
+    steps: int | None = None         # fixed mode: one horizon, plans of up to this many steps
     max_steps: int = 40
     step: int = 1                    # cumulative mode: horizons 1, 1+step, ...
     time_limit: float | None = None
@@ -84,7 +84,8 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
     started = time.perf_counter()
     encoding = encode(task, Options(variant=options.variant,
                                     separation=Fraction(str(options.tolerance)),
-                                    symmetry=options.symmetry))
+                                    symmetry=options.symmetry,
+                                    idle_tail=options.steps is not None or options.step > 1))
     times["encode"] = time.perf_counter() - started
     solver = _solver(encoding, options)
     times["setup"] = solver.setup_time
@@ -121,8 +122,6 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
             started = time.perf_counter()
             solver.refine(*refinement(encoding, answer, report, len(progress)))
             ground = time.perf_counter() - started
-    if options.steps is not None:
-        return Result(None, "bound", last, f"no plan with {last} steps", progress, times)
     return Result(None, "bound", last, f"no plan with at most {last} steps", progress, times)
 
 

@@ -189,7 +189,7 @@ def test_fixed_mode_gives_casplan_the_horizon_and_results_are_spliced(tmp_path):
     assert "--steps 4" in (out / "logs" / "generator-linear" / "p01.casplan.stderr").read_text()
     text = results.read_text()
     assert text.startswith("# Results\n\nThe planner engineer's own section.\n")
-    assert "<!-- bench:begin paper-fixed -->\n## casplan bench: fixed mode, horizon 4" in text
+    assert "<!-- bench:begin paper-fixed -->\n## casplan bench: 1 folder(s), 1 problem(s), fixed mode, horizon 4" in text
     assert "Table 1, fixed horizon" in text and "](results/paper-fixed/cactus.png)" in text
 
 

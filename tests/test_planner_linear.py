@@ -44,11 +44,17 @@ def test_generate_and_test_solver():
     assert_valid(task, result)
 
 
-def test_fixed_mode_solves_one_horizon():
-    task, result = solve("generator-linear", "p02", steps=3)
+def test_fixed_mode_solves_one_horizon_for_plans_up_to_it():
+    task, result = solve("generator-linear", "p02", steps=6)
     assert_valid(task, result)
-    assert [p.steps for p in result.progress] == [3]
-    assert solve("generator-linear", "p02", steps=2)[1].message == "no plan with 2 steps"
+    assert [p.steps for p in result.progress] == [6]
+    assert solve("generator-linear", "p02", steps=2)[1].message == "no plan with at most 2 steps"
+
+
+def test_horizons_growing_by_several_steps():
+    task, result = solve("generator-linear", "p08", step=3)
+    assert_valid(task, result)
+    assert [p.steps for p in result.progress] == [1, 4]
 
 
 def test_hand_built_task():

@@ -19,15 +19,14 @@ def draw(session: Session, out: Path, brief: bool = False) -> list[tuple[str, st
     from matplotlib import pyplot
     drawn = [("solved problems against time", _cactus(session, out / "cactus.png", pyplot))]
     if not brief:
-        for family in dict.fromkeys(i.family for i in session.instances):
-            name = f"time-{family}.png"
-            drawn.append((f"{family}: time per problem", _family(session, family, out / name, pyplot)))
+        for family, problems in session.families().items():
+            path = out / f"time-{family}.png"
+            drawn.append((f"{family}: time per problem", _family(session, family, problems, path, pyplot)))
     return drawn
 
 
-def _family(session: Session, family: str, path: Path, pyplot) -> str:
+def _family(session: Session, family: str, problems: list[str], path: Path, pyplot) -> str:
     """Wall time per problem on a log scale, one line per planner, validated plans only."""
-    problems = [i.name for i in session.instances if i.family == family]
     figure, axes = pyplot.subplots(figsize=(max(4.0, 0.5 * len(problems) + 2), 3.5))
     for planner in session.planners:
         times = {r.instance: r.wall for r in session.runs

@@ -19,7 +19,8 @@ from dataclasses import asdict, fields
 from pathlib import Path
 from typing import Callable, Iterable
 
-from .session import PACKAGE_ROOT, Run, Session
+from .session import Run, Session
+from .suite import PACKAGE_ROOT
 
 CELL = {"timeout": "--", "unsolved": "no", "error": "err", "skipped": "skip"}
 VERDICT_CELL = {"invalid": "inv", "unchecked": "unch"}
@@ -48,12 +49,13 @@ def render(session: Session, plots: list[tuple[str, str]], *, level: int = 1, br
     settings = session.settings
     table = "Table 1, fixed horizon" if settings.mode == "fixed" else "Table 2, cumulative times"
     horizon = f", horizon {settings.steps}" if settings.steps else ""
-    parts = [f"{h} casplan bench: {settings.mode} mode{horizon}, {settings.time_limit:g} s limit", "",
+    size = f"{len(session.families())} folder(s), {len(session.instances)} problem(s)"
+    parts = [f"{h} casplan bench: {size}, {settings.mode} mode{horizon}, {settings.time_limit:g} s limit", "",
              _header(session), ""]
     if not brief:
         parts += [f"{h}# Times per family (layout of the paper's {table})", "",
                   LEGEND.format(tolerance=settings.tolerance), ""]
-        for family, problems in _families(session).items():
+        for family, problems in session.families().items():
             parts += _family_table(session, family, problems, h + "##")
         parts += _ratio_table(session, h + "#")
     parts += [f"{h}# Coverage", ""] + _coverage_table(session) + [""]
@@ -110,14 +112,6 @@ def _header(session: Session) -> str:
     return (f"Run on {session.started:%Y-%m-%d %H:%M} UTC, {minutes} min {seconds} s, {s.jobs} run(s) at a "
             f"time, on {machine()}; casplan commit {_commit()}.\n"
             f"Planners: {planners}." + (f"\nLimits: {'; '.join(extra)}." if extra else ""))
-
-
-def _families(session: Session) -> dict[str, list[str]]:
-    """Family -> its problems, in the order of the session."""
-    families: dict[str, list[str]] = {}
-    for instance in session.instances:
-        families.setdefault(instance.family, []).append(instance.name)
-    return families
 
 
 def _peers(session: Session) -> list[str]:
@@ -185,7 +179,7 @@ def _ratio_table(session: Session, h: str) -> list[str]:
     lines = [f"{h} casplan against its peers", "",
              "| family | peer | both valid | casplan/peer (geometric mean) | min | max |",
              "|---|---|---:|---:|---:|---:|"]
-    for family, problems in _families(session).items():
+    for family, problems in session.families().items():
         runs = _runs(session, family)
         for peer in _peers(session):
             ratios = list(_ratios(runs, peer, problems).values())
@@ -200,7 +194,7 @@ def _coverage_table(session: Session) -> list[str]:
     lines = ["| folder | planner | problems | solved | valid | no plan | timeout | error | skipped "
              "| first failure |", "|---|---|---:|---:|---:|---:|---:|---:|---:|---|"]
     totals: dict[str, list[int]] = {}
-    for family in _families(session):
+    for family in session.families():
         for planner in session.planners:
             runs = [r for r in session.runs if r.family == family and r.planner == planner.name]
             counts = [len(runs), sum(r.status == "solved" for r in runs), sum(r.validated for r in runs),
@@ -208,12 +202,17 @@ def _coverage_table(session: Session) -> list[str]:
             total = totals.setdefault(planner.name, [0] * len(counts))
             total[:] = [a + b for a, b in zip(total, counts)]
             failed = next((r for r in runs if not r.validated and r.status != "skipped"), None)
-            reason = f"{failed.instance}: {failed.verdict or failed.status}: {failed.reason}" if failed else ""
             lines.append(f"| {family} | {planner.name} | " + " | ".join(map(str, counts))
-                         + f" | {_escape(reason)} |")
+                         + f" | {_escape(_failure(failed)) if failed else ''} |")
     for name, counts in totals.items():
         lines.append(f"| **all** | {name} | " + " | ".join(f"**{c}**" for c in counts) + " | |")
     return lines
+
+
+def _failure(run: Run) -> str:
+    """'p03: timeout: time limit 60 s', without saying 'error' twice."""
+    outcome = run.verdict or run.status
+    return f"{run.instance}: " + (run.reason if run.reason.lower().startswith(outcome) else f"{outcome}: {run.reason}")
 
 
 def _escape(text: str) -> str:

@@ -14,6 +14,7 @@ import json
 import os
 import re
 import shlex
+import signal
 import subprocess
 import sys
 import threading
@@ -28,9 +29,8 @@ from typing import TextIO
 from ..errors import CasplanError
 from .extract import Extracted, Vocabulary, extract
 from .measure import Measurement, kill_running, measure
-from .suite import Instance
+from .suite import PACKAGE_ROOT, Instance
 
-PACKAGE_ROOT = Path(__file__).resolve().parents[2]    # the directory holding casplan/
 DEFAULT_CASPLAN = f"{shlex.quote(sys.executable)} -m casplan"
 REASON_LENGTH = 200
 ERROR_WORD = re.compile(r"\berror\b", re.I)
@@ -125,6 +125,13 @@ class Session:
     started: datetime = field(default_factory=lambda: datetime.now(timezone.utc))
     seconds: float = 0.0
     runs: list[Run] = field(default_factory=list)
+
+    def families(self) -> dict[str, list[str]]:
+        """Family -> the names of its problems, in the session's order."""
+        families: dict[str, list[str]] = {}
+        for instance in self.instances:
+            families.setdefault(instance.family, []).append(instance.name)
+        return families
 
 
 def schedule(instances: list[Instance], planners: list[Planner]) -> list[tuple[Instance, Planner]]:
@@ -289,9 +296,11 @@ def _status(m: Measurement, found: Extracted, is_casplan: bool) -> str:
 
 
 def _reason(stdout: str, stderr: str, m: Measurement) -> str:
-    """One line saying why a run gave no plan: the first line of stderr that says
-    ``error`` (``file:line:col: error: ...``), else its last line (the exception, after
-    a traceback), else stdout's last line."""
+    """One line saying why a run gave no plan: the signal that killed it, else the
+    first line of stderr that says ``error`` (``file:line:col: error: ...``), else its
+    last line (the exception, after a traceback), else stdout's last line."""
+    if m.signal:
+        return f"killed by {signal.Signals(m.signal).name}"
     errors = [line.strip() for line in stderr.splitlines() if line.strip()]
     outputs = [line.strip() for line in stdout.splitlines() if line.strip()]
     flagged = [line for line in errors if ERROR_WORD.search(line)]
@@ -299,7 +308,7 @@ def _reason(stdout: str, stderr: str, m: Measurement) -> str:
         return _one_line(flagged[0])
     if errors or outputs:
         return _one_line((errors or outputs)[-1])
-    return f"killed by signal {m.signal}" if m.signal else f"exit status {m.exit_code}, no output"
+    return f"exit status {m.exit_code}, no output"
 
 
 def _one_line(text: str) -> str:

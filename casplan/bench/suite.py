@@ -12,7 +12,8 @@ from pathlib import Path
 
 from ..errors import CasplanError
 
-BENCHMARKS = Path(__file__).resolve().parents[2].parent / "shared" / "benchmarks"
+PACKAGE_ROOT = Path(__file__).resolve().parents[2]     # the directory holding casplan/
+BENCHMARKS = PACKAGE_ROOT.parent / "shared" / "benchmarks"
 
 
 @dataclass(frozen=True)

@@ -2,8 +2,7 @@
 clingo-lpx), validated by casplan's validator before it is printed.
 
 Horizons grow one step at a time (cumulative mode, --max-steps), or one horizon
-of K steps is solved (fixed mode, --steps K; no step of a plan is empty, so a
-plan with fewer happenings needs a smaller K). Progress per horizon goes to
+of K steps is solved (fixed mode, --steps K: plans of up to K steps). Progress per horizon goes to
 stderr. Exit status: 0 plan found, 1 no plan within the bound or the time
 limit, 2 bad or unsupported input."""
 from __future__ import annotations
@@ -22,7 +21,7 @@ def configure(parser) -> None:
     parser.add_argument("-o", "--output", metavar="PLAN", help="also write the plan to this file")
     bound = parser.add_mutually_exclusive_group()
     bound.add_argument("--steps", type=int, metavar="K",
-                       help="fixed mode: look for a plan of exactly K steps")
+                       help="fixed mode: one horizon of K steps (plans of up to K steps)")
     bound.add_argument("--max-steps", type=int, default=40, metavar="K",
                        help="cumulative mode: try 1, 1+S, ... steps up to K (default 40)")
     parser.add_argument("--step", type=int, default=1, metavar="S",

@@ -169,10 +169,18 @@ happened(t) :- planned(t).
 happened(t) :- occurs(E,t), event(E).
 switched(t) :- active(P,t), process(P), not active(P,T0), T0 = t-1.
 switched(t) :- active(P,T0), process(P), not active(P,t), T0 = t-1.
-:- not happened(T0), not switched(t), T0 = t-1, t > 0.
+:- not happened(T0), not switched(t), not idle(t), T0 = t-1, t > 0.
 % The plan ends with a planned happening, possibly followed at once by events.
 settled(t) :- planned(t).
 settled(t) :- zero(t), occurs(E,t), event(E), settled(T0), T0 = t-1.
+% Where shorter plans are wanted too (fixed mode, horizons growing by more than
+% one step), the steps after the end of the plan are idle: no time passes and
+% nothing happens in them.
+{ idle(t) } :- idle_tail, t > 0.
+:- idle(T0), not idle(t), T0 = t-1.
+zero(t) :- idle(t).
+:- idle(t), occurs(_,t).
+settled(t) :- idle(t), settled(T0), T0 = t-1.
 
 % ------------------------------------------------------------------ estim
 % Variant estim: discrete fluents changed only by constant amounts are also

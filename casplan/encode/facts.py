@@ -33,6 +33,7 @@ class Options:
     slack: Fraction = Fraction(1, 10_000)
     margin: Fraction = Fraction(1, 100_000)
     symmetry: bool = True
+    idle_tail: bool = False      # plans may end before the last step
 
 
 @dataclass
@@ -50,14 +51,18 @@ class Encoding:
         self.terms = {op.name: term for term, op in self.operators.items()}
 
     def program(self) -> str:
-        """The whole non-incremental-specific program text: base.lp and the facts."""
+        """base.lp and the facts: the whole multi-shot program."""
         return BASE.read_text() + "\n#program base.\n" + self.facts
 
 
 def encode(task: Task, options: Options = Options()) -> Encoding:
-    """The facts describing ``task`` (UnsupportedError for what the linear
-    encoding cannot express)."""
-    return _FactWriter(task, options).run()
+    """The facts describing ``task`` (UnsupportedError, located at the domain
+    file, for what the linear encoding cannot express)."""
+    try:
+        return _FactWriter(task, options).run()
+    except UnsupportedError as error:
+        error.location = error.location or task.domain_file
+        raise
 
 
 class _FactWriter:
@@ -90,6 +95,8 @@ class _FactWriter:
                 if f in task.init_values:
                     out.append(f"val({fluent(f)},0,{task.init_values[f] * self.tracked[f]}).")
         out.append(f"separation({rational(self.options.separation)}).")
+        if self.options.idle_tail:
+            out.append("idle_tail.")
         happenings: dict[str, tuple] = {}      # term -> (reads, effect) for interference
         mentions: dict[str, tuple[str, ...]] = {}
 

@@ -13,7 +13,6 @@ import time
 from fractions import Fraction
 
 import clingo
-from clingo import ast
 from clingolpx import ClingoLPXTheory
 
 from ..encode.facts import Encoding
@@ -98,8 +97,7 @@ def _solve_system(constraints: list[str]) -> dict[str, Fraction] | None:
     theory = ClingoLPXTheory()
     control = clingo.Control(["--warn=none"])
     theory.register(control)
-    with ast.ProgramBuilder(control) as builder:
-        ast.parse_string("\n".join(constraints), lambda stm: theory.rewrite_ast(stm, builder.add))
+    control.add("base", [], "\n".join(constraints))
     control.ground([("base", [])])
     theory.prepare(control)
     found = []

@@ -10,11 +10,10 @@ mode: the encoding has no strict constraints, so all values are exact rationals.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from fractions import Fraction
 
 import clingo
-from clingo import ast
 from clingolpx import ClingoLPXTheory
 
 from ..encode.facts import BASE, Encoding
@@ -31,31 +30,19 @@ class Answer:
                 if a.name == "occurs"]
 
 
-@dataclass
-class Outcome:
-    """The result of solving one horizon."""
-    horizon: int
-    status: str                  # 'sat', 'unsat', 'timeout'
-    answer: Answer | None
-    ground_time: float
-    solve_time: float
-    stats: dict = field(default_factory=dict)
-
-
 class IncrementalSolver:
     """clingo + clingo-lpx over growing horizons of one encoding."""
 
     def __init__(self, encoding: Encoding, arguments: list[str] = ()):
-        self.theory = ClingoLPXTheory()
-        # bound propagation on changed rows: about twice as fast on baxter and the
-        # generator (measured with clingo-lpx's command line on printed programs)
-        self.theory.configure("propagate-bounds", "changed")
+        # the control is set first so that it is also freed first: freeing the
+        # theory while a control still refers to it can crash the process at exit
         self.control = clingo.Control(["--warn=none", *arguments])
+        self.theory = ClingoLPXTheory()
         self.theory.register(self.control)
         started = time.perf_counter()
-        with ast.ProgramBuilder(self.control) as builder:
-            ast.parse_string(BASE.read_text(), lambda stm: self.theory.rewrite_ast(stm, builder.add))
-        self.control.add("base", [], encoding.facts)    # plain facts: no theory atoms to rewrite
+        # clingo-lpx's AST rewriting leaves these programs as they are (and, run
+        # for many theories in one process, crashes): the text goes in directly
+        self.control.add("base", [], BASE.read_text() + "\n#program base.\n" + encoding.facts)
         self.ground([("base", []), ("state", [0])])
         self.setup_time = time.perf_counter() - started
         self.horizon = -1            # the last step grounded
@@ -82,8 +69,7 @@ class IncrementalSolver:
 
     def refine(self, text: str, parts: list[tuple[str, list[int]]]) -> None:
         """Add program text and ground its parts at the current horizon."""
-        with ast.ProgramBuilder(self.control) as builder:
-            ast.parse_string(text, lambda stm: self.theory.rewrite_ast(stm, builder.add))
+        self.control.add("base", [], text)
         self.extend(self.asked, parts)
 
     def solve(self, timeout: float | None = None) -> tuple[str, Answer | None, float]:
@@ -116,3 +102,4 @@ class IncrementalSolver:
 
 def _query(horizon: int) -> clingo.Symbol:
     return clingo.Function("query", [clingo.Number(horizon)])
+

@@ -1,0 +1,53 @@
+"""Refinement after a rejected candidate (paper, section 4): a checkpoint inside a
+step constrains the fluents there; any other rejection forbids the candidate."""
+from fractions import Fraction
+
+import pytest
+
+from casplan.encode.expansion import refinement
+from casplan.encode.facts import encode
+from casplan.planner import extract
+from casplan.solve.lpx import IncrementalSolver
+from casplan.task.expr import Compare, num
+from casplan.validate.report import Report
+from tests.test_encode_facts import FUEL, generator_task
+
+
+def first_answer(solver, horizon):
+    solver.extend(horizon)
+    status, answer, _ = solver.solve(30)
+    return status, answer
+
+
+@pytest.mark.parametrize("bound", [400, 500])
+def test_checkpoint_constrains_the_fluents_inside_a_step(bound):
+    """At 3 steps every plan refuels at 0, so the fuel is 495 half-way through
+    the last step: a checkpoint asking for 400 keeps the plan, 500 rules it out."""
+    encoding = encode(generator_task(fuel=960, tanks=("tank1", "tank2")))
+    solver = IncrementalSolver(encoding)
+    status, answer = first_answer(solver, 2)
+    assert status == "sat"
+    start, end = answer.values["tstart(2)"], answer.values["tend(2)"]
+    instant = start + (end - start) / 2
+    condition = Compare(">=", FUEL, num(bound))
+    report = Report(False, "invariant", "made up", time=end, condition=condition,
+                    source="(generate gen)", instant=float(instant))
+    solver.refine(*refinement(encoding, answer, report, 1))
+    status, answer = solver.solve(30)[:2]
+    assert status == ("sat" if bound == 400 else "unsat")
+    if status == "unsat":
+        return
+    # the new variable is the value half-way through step 2, and it keeps the condition
+    v0, v1 = answer.values["v_initial(fuellevel(gen),2)"], answer.values["v_final(fuellevel(gen),2)"]
+    assert answer.values["v_at(fuellevel(gen),1)"] == (v0 + v1) / 2 >= 400
+
+
+def test_other_rejections_forbid_the_candidate():
+    encoding = encode(generator_task(fuel=960, tanks=("tank1", "tank2")))
+    solver = IncrementalSolver(encoding)
+    status, answer = first_answer(solver, 2)
+    before = extract(encoding, answer)
+    report = Report(False, "goal-not-satisfied", "made up", time=Fraction(1000))
+    solver.refine(*refinement(encoding, answer, report, 1))
+    status, answer = solver.solve(30)[:2]
+    assert status == "unsat" or extract(encoding, answer) != before
