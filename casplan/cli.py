@@ -1,5 +1,5 @@
-"""The ``casplan`` command line: each module in ``casplan.commands`` is a sub-command
-(it defines HELP, ``configure(parser)`` and ``run(args) -> exit status``).
+"""The ``casplan`` command line: each name in COMMANDS is a module in
+``casplan.commands`` that defines HELP, ``configure(parser)`` and ``run(args) -> exit status``.
 
 Bad input is reported as ``file:line:col: error: ...`` with exit status 2 and no
 traceback; each sub-command decides its other exit statuses.
@@ -8,25 +8,20 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import pkgutil
 import sys
 
 from .errors import CasplanError
 
-ORDER = ("plan", "validate", "check", "encode", "bench")
+COMMANDS = ("plan", "validate", "check", "encode", "bench")
 
 
-def command_names() -> list[str]:
-    from . import commands
-    found = [m.name for m in pkgutil.iter_modules(commands.__path__)]
-    return sorted(found, key=lambda n: (ORDER.index(n) if n in ORDER else len(ORDER), n))
-
-
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The parser for all sub-commands, or for ``only`` one of them: every plan is
+    a fresh process, so the modules of the other commands are not even imported."""
     parser = argparse.ArgumentParser(
         prog="casplan", description="PDDL+ planning via Constraint Answer Set Programming")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for name in command_names():
+    for name in (only,) if only else COMMANDS:
         module = importlib.import_module(f"casplan.commands.{name}")
         command = sub.add_parser(name, help=module.HELP, description=module.__doc__)
         module.configure(command)
@@ -35,7 +30,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    only = argv[0] if argv and argv[0] in COMMANDS else None
+    args = build_parser(only).parse_args(argv)
     try:
         return args.run(args)
     except CasplanError as error:
