@@ -113,3 +113,47 @@ def test_every_benchmark_pair_grounds_within_a_minute():
             grounded += 1
     assert grounded > 600
     assert time.perf_counter() - start < 60
+
+
+QUANTIFIED = """(define (domain q) (:requirements :typing :adl)
+  (:types tank)
+  (:predicates (full ?t - tank) (done))
+  (:action drain-all :parameters ()
+    :precondition (and (exists (?t - tank) (full ?t)) (not (done)))
+    :effect (and (done) (forall (?t - tank) (not (full ?t)))))
+  (:action check :parameters ()
+    :precondition (forall (?t - tank) (not (full ?t)))
+    :effect (done)))"""
+
+PROBLEM = """(define (problem p) (:domain q) (:objects a b - tank)
+  (:init (full a)) (:goal (done)))"""
+
+
+def ground_text(domain_text, problem_text=PROBLEM):
+    from casplan.pddl.parser import parse_domain_text, parse_problem_text
+    from casplan.task.analysis import classify_fluents
+    from casplan.task.ground import ground
+    domain = parse_domain_text(domain_text, "q.pddl")
+    task = ground(domain, parse_problem_text(problem_text, domain, "p.pddl"))
+    classify_fluents(task)
+    return task
+
+
+def test_quantifiers_and_universal_effects_are_expanded():
+    from casplan.task.expr import Atom, Not, Or
+    task = ground_text(QUANTIFIED)
+    drain = next(a for a in task.actions if a.name == "drain-all")
+    assert drain.precondition.args[0] == Or((Atom("full", ("a",)), Atom("full", ("b",))))
+    assert set(drain.effect.delete) == {Atom("full", ("a",)), Atom("full", ("b",))}
+    check = next(a for a in task.actions if a.name == "check")
+    assert set(check.precondition.args) == {Not(Atom("full", ("a",))), Not(Atom("full", ("b",)))}
+
+
+def test_conditional_effects_are_rejected_with_the_construct_and_its_place():
+    from casplan.errors import UnsupportedError
+    text = QUANTIFIED.replace("(done) (forall (?t - tank) (not (full ?t)))",
+                              "(done) (forall (?t - tank) (when (full ?t) (not (full ?t))))")
+    with pytest.raises(UnsupportedError) as e:
+        ground_text(text)
+    assert e.value.location == "q.pddl:4:3"
+    assert "conditional effects ('when') are not supported" in e.value.message
