@@ -154,14 +154,29 @@ assigned(N,t) :- occurs(H,t), effect(H,N,X), not effect_coef(X,N,_,_).
 &sum{ v_initial(N,J); -P/Q*v_final(M,t) : effect_coef(X,M,P,Q) } = R/S :-
     occurs(H,t), effect(H,N,X), effect_const(X,R,S), J = t+1.
 
-% Continuous change: each active source S adds its contribution rate*duration;
-% a fluent no active source changes keeps its value (ab blocks the default).
-ab(N,t) :- active(S,t), rate(S,N,_,_).
+% Continuous change: each active source S adds its contribution over the step
+% (casplan/encode/flows.py says which kind each is); a fluent no active source
+% changes keeps its value (ab blocks the default).
+% - rate(S,N,P,Q): a constant rate, the contribution is P/Q times the duration;
+% - lrate(S,N,L): a rate linear in tracked fluents (estim), K/L in step t;
+% - ratio(S,N,M,P,Q): P/Q times S's contribution to M;
+% - flow(S,N,X): the integral of the rate along the step's flows, which depends
+%   on the context X (the sources flow_in(X,_) are active, flow_out(X,_) are
+%   not); inflow(X,t) switches the non-linear theory's constraint for it on
+%   (casplan/solve/nonlinear.py).
+ab(N,t) :- active(S,t), changes(S,N).
 :- ab(N,t), undefined(N,t).
 &sum{ v_final(N,t); -v_initial(N,t) } = 0 :- numeric(N), not ab(N,t).
-&sum{ v_final(N,t); -v_initial(N,t); -v(contrib(N,S),t) : rate(S,N,_,_) } = 0 :- ab(N,t).
+&sum{ v_final(N,t); -v_initial(N,t); -v(contrib(N,S),t) : changes(S,N) } = 0 :- ab(N,t).
+&sum{ v(contrib(N,S),t) } = 0 :- ab(N,t), changes(S,N), not active(S,t).
 &sum{ v(contrib(N,S),t); -P/Q*tend(t); P/Q*tstart(t) } = 0 :- active(S,t), rate(S,N,P,Q).
-&sum{ v(contrib(N,S),t) } = 0 :- ab(N,t), rate(S,N,_,_), not active(S,t).
+factor(S,N,t,K) :- active(S,t), lrate(S,N,_),
+    K = #sum{ C,const : lrate_const(S,N,C); C*V,M : lrate_coef(S,N,M,C), val(M,t,V) }.
+:- active(S,t), lrate_coef(S,N,M,_), undefined(M,t).
+&sum{ v(contrib(N,S),t); -K/L*tend(t); K/L*tstart(t) } = 0 :- factor(S,N,t,K), lrate(S,N,L).
+&sum{ v(contrib(N,S),t); -P/Q*v(contrib(M,S),t) } = 0 :- active(S,t), ratio(S,N,M,P,Q).
+inflow(X,t) :- flow(S,N,X), active(S,t),
+    active(S1,t) : flow_in(X,S1); not active(S0,t) : flow_out(X,S0).
 
 % ------------------------------------------------------------------ no empty steps
 % A step ends with a happening, or a process starts or stops there.
@@ -221,17 +236,37 @@ need(L,next,t) :- final_false(E,J,t), falsifier(E,J,L,_).
 
 
 #program expansion(x,i).
-% The validator found condition C false inside step i, at the instant
+% The validator found a condition false inside step i, at the instant
 % tstart(i) + P/Q * (tend(i) - tstart(i)): the fluents there become numeric
-% variables v_at(N,x) and C is required on them (paper, section 4), whenever
-% its source S (a durative action, or `invariant`) applies in step i.
+% variables v_at(N,x) and the condition is required on them (paper, section 4).
+% checkpoint(x,C,S,P,Q): condition C, whenever its source S (a durative action,
+% or `invariant`) applies in step i; checkpoint_must(x,X,P,Q): the numeric
+% conditions that the must semantics chose for process or event X in step i
+% (true throughout for an active process, false throughout otherwise).
 require_at(C,x) :- checkpoint(x,C,S,_,_), active(S,i).
 require_at(C,x) :- checkpoint(x,C,invariant,_,_).
 1 { chosen_at(C,K,x) : disj(C,K) } 1 :- require_at(C,x).
 :- chosen_at(C,K,x), pos(C,K,F), not holds(F,i).
 :- chosen_at(C,K,x), neg(C,K,F), holds(F,i).
-&sum{ v_at(N,x); -R/Q*v_initial(N,i); -P/Q*v_final(N,i) } = 0 :-
-    checkpoint(x,C,_,P,Q), num(C,_,L), coef(L,N,_,_), R = Q-P.
-&sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } <= R/S :- chosen_at(C,K,x), num(C,K,L), lin(L,le,R,S).
-&sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } >= R/S :- chosen_at(C,K,x), num(C,K,L), lin(L,ge,R,S).
-&sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } =  R/S :- chosen_at(C,K,x), num(C,K,L), lin(L,eq,R,S).
+need_at(L,x) :- chosen_at(C,K,x), num(C,K,L).
+need_at(L,x) :- checkpoint_must(x,X,_,_), is_false(X,J,i), falsifier(X,J,L,_).
+need_at(L,x) :- checkpoint_must(x,E,_,_), triggered(E,J,i), falsifier(E,J,L,_).
+need_at(L,x) :- checkpoint_must(x,P,_,_), active(P,i), process(P), numcond(P,_,L,_).
+fraction(x,P,Q) :- checkpoint(x,_,_,P,Q).
+fraction(x,P,Q) :- checkpoint_must(x,_,P,Q).
+% the value there: the start value plus each active source's contribution up
+% to there, P/Q of the whole for a rate constant within the step
+watched(N,x) :- need_at(L,x), coef(L,N,_,_).
+at_contrib(N,S,x) :- watched(N,x), changes(S,N), active(S,i).
+at_contrib(M,S,x) :- at_contrib(N,S,x), ratio(S,N,M,_,_).
+constant_rate(S,N) :- rate(S,N,_,_).
+constant_rate(S,N) :- lrate(S,N,_).
+&sum{ v_at(N,x); -v_initial(N,i); -v(contrib(N,S),at(x)) : at_contrib(N,S,x) } = 0 :- watched(N,x).
+&sum{ v(contrib(N,S),at(x)); -P/Q*v(contrib(N,S),i) } = 0 :-
+    at_contrib(N,S,x), constant_rate(S,N), fraction(x,P,Q).
+&sum{ v(contrib(N,S),at(x)); -P/Q*v(contrib(M,S),at(x)) } = 0 :-
+    at_contrib(N,S,x), ratio(S,N,M,P,Q).
+inflow_at(X,x,i,P,Q) :- at_contrib(N,S,x), flow(S,N,X), inflow(X,i), fraction(x,P,Q).
+&sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } <= R/S :- need_at(L,x), lin(L,le,R,S).
+&sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } >= R/S :- need_at(L,x), lin(L,ge,R,S).
+&sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } =  R/S :- need_at(L,x), lin(L,eq,R,S).

@@ -14,6 +14,7 @@ from ..errors import UnsupportedError
 from ..task.expr import Fluent, linear_form, uses_duration
 from ..task.model import DurativeAction, Effect, Task
 from .conditions import ConditionFacts, Linear
+from .flows import FlowModel, encode_flows
 from .interference import mutex_pairs
 from .names import Names, rational
 from .symmetry import interchangeable
@@ -45,6 +46,7 @@ class Encoding:
     facts: str
     operators: dict[str, object]          # term -> Action | DurativeAction
     conditions: ConditionFacts
+    flows: FlowModel = field(default_factory=FlowModel)
     terms: dict[str, str] = field(default_factory=dict)   # operator name -> term
 
     def __post_init__(self) -> None:
@@ -76,6 +78,7 @@ class _FactWriter:
         self.lines: list[str] = []
         self.effects = 0
         self.operators: dict[str, object] = {}
+        self.sources: dict[str, tuple] = {}   # term -> rates, of durative actions and processes
 
     def run(self) -> Encoding:
         task = self.task
@@ -123,7 +126,7 @@ class _FactWriter:
                 out.append(f"duration({term},{self.duration(dc)}).")
             self.effect(start, d.start_effect)
             self.effect(end, d.end_effect)
-            self.rates(term, d.rates)
+            self.sources[term] = d.rates
             self.operators[term] = d
             happenings[start] = (d.at_start, d.start_effect, *[dc.value for dc in d.duration])
             happenings[end] = (d.at_end, d.end_effect)
@@ -134,7 +137,11 @@ class _FactWriter:
             term = self.names.ground(p.name)
             if self.conds.must(term, p.precondition):
                 out.append(f"process({term}).")
-                self.rates(term, p.rates)
+                self.sources[term] = p.rates
+
+        out.append("% continuous change: contributions of sources to fluents")
+        flows = encode_flows(self.sources, task.fluent_class, self.tracked, fluent)
+        out.extend(flows.lines)
 
         out.append("% events")
         for e in task.events:
@@ -167,7 +174,7 @@ class _FactWriter:
                        for op in landmarks(task) for t in [self.names.ground(op.name)])
         facts = "\n".join(self.lines) + "\n% conditions and linear constraints\n" + \
             "\n".join(self.conds.take_new()) + "\n"
-        return Encoding(task, self.options, facts, self.operators, self.conds)
+        return Encoding(task, self.options, facts, self.operators, self.conds, flows)
 
     # ------------------------------------------------------------------ parts
 
@@ -234,15 +241,6 @@ class _FactWriter:
             coeffs = {a.fluent: const if a.op == "scale-up" else 1 / const}
             const = Fraction(0)
         return {f: c for f, c in coeffs.items() if c != 0}, const
-
-    def rates(self, term: str, rates) -> None:
-        for r in rates:
-            form = linear_form(r.rate) if not uses_duration(r.rate) else None
-            if form is None or form[0]:
-                raise UnsupportedError(f"the rate of change {r} of ({term}) is not a "
-                                       "constant; the linear encoding needs constant rates")
-            if form[1] != 0:
-                self.lines.append(f"rate({term},{self.conds.fluent(r.fluent)},{rational(form[1])}).")
 
     def symmetry(self, mentions: dict[str, tuple[str, ...]]) -> None:
         chains = interchangeable(self.task)

@@ -6,6 +6,9 @@ grounded for the shorter horizons; the external atom ``query(T)`` switches the
 goal check of horizon T on, and off again when the horizon grows. clingo-lpx's
 simplex propagates the linear constraints during the search, without its strict
 mode: the encoding has no strict constraints, so all values are exact rationals.
+A task with non-linear contributions also gets the Z3 theory
+(casplan/solve/nonlinear.py), which checks total assignments and supplies the
+values of the answers it accepts.
 """
 from __future__ import annotations
 
@@ -39,6 +42,11 @@ class IncrementalSolver:
         self.control = clingo.Control(["--warn=none", *arguments])
         self.theory = ClingoLPXTheory()
         self.theory.register(self.control)
+        self.nonlinear = None
+        if encoding.flows.nonlinear:
+            from .nonlinear import NonlinearTheory
+            self.nonlinear = NonlinearTheory(encoding.flows)
+            self.control.register_propagator(self.nonlinear)
         started = time.perf_counter()
         # clingo-lpx's AST rewriting leaves these programs as they are (and, run
         # for many theories in one process, crashes): the text goes in directly
@@ -80,6 +88,8 @@ class IncrementalSolver:
         def on_model(model: clingo.Model) -> bool:
             self.theory.on_model(model)
             values = {str(k): Fraction(v.string) for k, v in self.theory.assignment(model.thread_id)}
+            if self.nonlinear is not None and self.nonlinear.values is not None:
+                values = self.nonlinear.values
             found.append(Answer(model.symbols(shown=True), values))
             return False
 
@@ -95,9 +105,13 @@ class IncrementalSolver:
         stats = self.control.statistics
         lp = stats.get("problem", {}).get("lp", {})
         solving = stats.get("solving", {}).get("solvers", {})
-        return {"atoms": int(lp.get("atoms", 0)), "rules": int(lp.get("rules", 0)),
-                "choices": int(solving.get("choices", 0)),
-                "conflicts": int(solving.get("conflicts", 0))}
+        out = {"atoms": int(lp.get("atoms", 0)), "rules": int(lp.get("rules", 0)),
+               "choices": int(solving.get("choices", 0)),
+               "conflicts": int(solving.get("conflicts", 0))}
+        if self.nonlinear is not None:
+            out.update({f"z3 {k}" if not k.startswith("z3") else k: v
+                        for k, v in self.nonlinear.statistics().items()})
+        return out
 
 
 def _query(horizon: int) -> clingo.Symbol:

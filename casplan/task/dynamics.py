@@ -145,6 +145,13 @@ def closed_form(rates: Mapping[Fluent, Expr]) -> dict[Fluent, Poly] | None:
     return flows
 
 
+def integral(rate: Expr, flows: Mapping[Fluent, Poly]) -> Poly | None:
+    """The integral from 0 to t of ``rate`` along ``flows``: what one source with
+    that rate contributes to its fluent within a step (None if not a polynomial)."""
+    p = _as_poly(rate, flows)
+    return None if p is None else _integrate(p)
+
+
 def evaluate_poly(p: Poly, t: Expr) -> Expr:
     """The flow's value at time ``t`` (an expression, e.g. the step's duration)."""
     terms = [c if i == 0 else Op("*", (c, Op("^", (t, Num(Fraction(i)))))) for i, c in enumerate(p)]

@@ -1,0 +1,196 @@
+"""How a source's rate of change becomes its contribution over a step.
+
+Within a step the active sources are fixed, so what a source adds to a fluent
+is the integral of its rate along the flows of that step. By kind of rate:
+
+- a constant k: ``rate(S,N,P,Q)``, the contribution is k times the duration;
+- linear in discrete fluents that estim tracks (the car's v' = a): the factor
+  is computed by ASP in every step (``lrate``), the contribution stays linear;
+- a constant multiple of another rate of the same source (the fuel that leaves
+  a tank reaches the generator): ``ratio``, linear in that other contribution,
+  which gives clingo-lpx the conservation law for pruning;
+- otherwise the integral depends on which of the sources that drive the fluents
+  the rate reads are active. Each combination is a context X (``flow(S,N,X)``,
+  the sources ``flow_in(X,_)`` active, ``flow_out(X,_)`` not): only these cross
+  terms couple, so contexts are per source and fluent, not per set of all
+  active sources. With the closed-form flows (``casplan.task.dynamics``) the
+  contribution in a context is a polynomial in the step's duration over the
+  step's start values, exact, for the non-linear theory. When the flows have
+  no closed form (a rate that depends on its own fluent, a division by a
+  changing fluent) the context is discretised (``casplan.encode.discretise``)
+  and a plan that uses it is approximate until the validator accepts it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from itertools import combinations
+from math import lcm
+
+from ..errors import UnsupportedError
+from ..task.dynamics import Poly, closed_form, integral, total_rates
+from ..task.expr import Expr, Fluent, Num, Op, fluents_of, linear_form, uses_duration
+from ..task.model import Rate
+from .names import rational
+
+MAX_CONTEXT_SOURCES = 6      # other sources a contribution may depend on (2^6 contexts)
+
+
+@dataclass(frozen=True, eq=False)
+class Context:
+    """Source ``source``'s contribution to ``fluent`` while the sources
+    ``present`` are active and ``absent`` are not."""
+    ident: int
+    source: str                      # ASP term of the source
+    fluent: Fluent
+    rate: Expr                       # the source's rate on the fluent
+    present: tuple[str, ...]
+    absent: tuple[str, ...]
+    rates: dict[Fluent, Expr]        # total rates of the fluents the rate depends on
+    poly: Poly | None                # the exact contribution in the elapsed time t, or None
+
+    @property
+    def exact(self) -> bool:
+        return self.poly is not None
+
+
+@dataclass
+class FlowModel:
+    """The contexts of the task's non-linear contributions, for the theory."""
+    contexts: dict[int, Context] = field(default_factory=dict)
+    terms: dict[Fluent, str] = field(default_factory=dict)     # fluent -> ASP term
+    sources: dict[str, dict[Fluent, Expr]] = field(default_factory=dict)  # term -> its rates
+    lines: list[str] = field(default_factory=list)
+    kinds: dict[str, list[str]] = field(default_factory=dict)  # kind -> 'source: fluent'
+
+    @property
+    def nonlinear(self) -> bool:
+        return bool(self.contexts)
+
+    @property
+    def approximate(self) -> bool:
+        return any(not c.exact for c in self.contexts.values())
+
+    def summary(self) -> dict[str, int]:
+        return {kind: len(items) for kind, items in self.kinds.items()}
+
+
+def encode_flows(sources: dict[str, tuple[Rate, ...]], fluent_class: dict[Fluent, str],
+                 tracked: dict[Fluent, int], fluent_term) -> FlowModel:
+    """The flow facts of the sources (term -> rates); ``fluent_term`` names a fluent."""
+    model = FlowModel(terms={f: fluent_term(f) for f in fluent_class})
+    continuous = {f for f, kind in fluent_class.items() if kind == "continuous"}
+    rates: dict[str, dict[Fluent, Expr]] = {}
+    for term, rs in sources.items():
+        for r in rs:
+            if uses_duration(r.rate):
+                raise UnsupportedError(f"the rate of change {r} of ({term}) refers to ?duration")
+        rates[term] = total_rates(rs)
+    model.sources = rates
+    drivers: dict[Fluent, set[str]] = {}
+    for term, per_fluent in rates.items():
+        for f in per_fluent:
+            drivers.setdefault(f, set()).add(term)
+    out = model.lines
+
+    def note(kind: str, term: str, f: Fluent) -> None:
+        model.kinds.setdefault(kind, []).append(f"{term}: {f}")
+
+    for term, per_fluent in rates.items():
+        groups: dict[Expr, list[tuple[Fluent, Fraction]]] = {}
+        for f in sorted(per_fluent, key=str):
+            rate = per_fluent[f]
+            n = fluent_term(f)
+            form = linear_form(rate)
+            if form is not None and not form[0]:
+                if form[1] != 0:
+                    out.append(f"changes({term},{n}).")
+                    out.append(f"rate({term},{n},{rational(form[1])}).")
+                    note("constant", term, f)
+                continue
+            out.append(f"changes({term},{n}).")
+            if form is not None and all(g in tracked for g in form[0]):
+                _tracked_rate(out, term, n, form, tracked, fluent_term)
+                note("linear in tracked fluents", term, f)
+                continue
+            factor, base = _factor(rate)
+            groups.setdefault(base, []).append((f, factor))
+        for base, members in groups.items():
+            (first, k0), *others = members
+            for f, k in others:
+                out.append(f"ratio({term},{fluent_term(f)},{fluent_term(first)},{rational(k / k0)}).")
+                note("multiple of another contribution", term, f)
+            for ctx in _contexts(model, term, first, per_fluent[first], rates, drivers, continuous):
+                model.contexts[ctx.ident] = ctx
+                out.append(f"flow({term},{fluent_term(first)},{ctx.ident}).")
+                out.extend(f"flow_in({ctx.ident},{s})." for s in ctx.present)
+                out.extend(f"flow_out({ctx.ident},{s})." for s in ctx.absent)
+                note("polynomial (exact)" if ctx.exact else "discretised (approximate)", term,
+                     first if len(ctx.present) + len(ctx.absent) == 0
+                     else f"{first} with {', '.join(ctx.present) or 'no other source'}")
+    return model
+
+
+def _tracked_rate(out: list[str], term: str, n: str, form, tracked, fluent_term) -> None:
+    """``lrate``: the rate c0 + sum c_m * m over tracked m is K/L with
+    K = C0 + sum C_m * V_m, V_m the ASP value of m (its value times its scale)."""
+    coeffs, const = form
+    den = lcm(const.denominator, *((c / tracked[g]).denominator for g, c in coeffs.items()))
+    out.append(f"lrate({term},{n},{den}).")
+    if const:
+        out.append(f"lrate_const({term},{n},{const * den}).")
+    for g, c in sorted(coeffs.items(), key=lambda i: str(i[0])):
+        out.append(f"lrate_coef({term},{n},{fluent_term(g)},{c / tracked[g] * den}).")
+
+
+def _factor(expr: Expr) -> tuple[Fraction, Expr]:
+    """``expr`` as a constant factor times a base expression."""
+    if isinstance(expr, Op) and expr.op == "neg":
+        k, base = _factor(expr.args[0])
+        return -k, base
+    if isinstance(expr, Op) and expr.op == "*":
+        k = Fraction(1)
+        rest = []
+        for a in expr.args:
+            if isinstance(a, Num):
+                k *= a.value
+            else:
+                rest.append(a)
+        if len(rest) == 1:
+            k2, base = _factor(rest[0])
+            return k * k2, base
+        return k, Op("*", tuple(rest))
+    return Fraction(1), expr
+
+
+def _contexts(model: FlowModel, term: str, fluent: Fluent, rate: Expr,
+              rates: dict[str, dict[Fluent, Expr]], drivers: dict[Fluent, set[str]],
+              continuous: set[Fluent]) -> list[Context]:
+    """One context per combination of the other sources that drive what ``rate``
+    depends on (the fluents it reads, the fluents their rates read, ...)."""
+    closure: set[Fluent] = set()
+    pending = list(fluents_of(rate) & continuous)
+    while pending:
+        f = pending.pop()
+        if f in closure:
+            continue
+        closure.add(f)
+        for s in drivers.get(f, ()):
+            pending.extend(fluents_of(rates[s][f]) & continuous)
+    others = sorted({s for f in closure for s in drivers.get(f, ())} - {term})
+    if len(others) > MAX_CONTEXT_SOURCES:
+        raise UnsupportedError(f"the rate {rate} of ({term}) on {fluent} depends on "
+                               f"{len(others)} other sources; at most {MAX_CONTEXT_SOURCES} "
+                               "are supported")
+    found = []
+    for size in range(len(others) + 1):
+        for present in combinations(others, size):
+            active = (term, *present)
+            system = total_rates(Rate(f, r) for s in active for f, r in rates[s].items()
+                                 if f in closure)
+            flows = closed_form(system)
+            poly = integral(rate, flows) if flows is not None else None
+            found.append(Context(len(model.contexts) + len(found), term, fluent, rate,
+                                 present, tuple(s for s in others if s not in present),
+                                 system, poly))
+    return found

@@ -1,0 +1,242 @@
+"""The non-linear constraint theory: what clingo-lpx cannot check.
+
+clingo-lpx propagates the linear constraints during the search, but to it a
+contribution given by a polynomial (an ``inflow(X,T)`` atom: context X of
+casplan/encode/flows.py in step T) is a free variable. This clingo propagator
+checks every total assignment in which such a constraint is on. The linear
+constraints that hold (clingo-lpx's ``&sum`` atoms, their conditional elements
+resolved) and the polynomial ones form a system, reduced exactly
+(casplan/solve/system.py); what remains goes to Z3's non-linear real
+arithmetic, each constraint tracked by an indicator (a residual that is linear
+goes to clingo-lpx instead, so that Z3 is only loaded when needed). When the
+system is unsatisfiable, the constraints that conflict (a constant comparison
+that fails, or Z3's unsat core) name the ASP literals that switched them on,
+and those become a nogood: the search learns instead of proposing the same
+combination again. When it is satisfiable, its solution gives the times and
+values of the plan (clingo-lpx's values ignore the polynomials).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from fractions import Fraction
+
+import clingo
+
+from ..encode.flows import FlowModel
+from ..task.expr import Expr, Fluent, Num, evaluate, fluents_of, simplify
+from . import polynomial as P
+from .polynomial import Poly
+from .system import EQ, Residual, System
+
+CHECK_TIMEOUT_MS = 20_000
+
+
+@dataclass
+class _Linear:
+    """A clingo-lpx ``&sum`` atom: elements (condition literals, coefficient,
+    variable), relation and bound."""
+    literal: int
+    elements: list[tuple[tuple[int, ...], Fraction, str]]
+    op: str
+    bound: Fraction
+
+
+class NonlinearTheory:
+    """A clingo propagator for the polynomial constraints of a task."""
+
+    def __init__(self, flows: FlowModel, approximation=None):
+        self.flows = flows
+        self.approximation = approximation      # constraints of discretised contexts
+        self.linear: list[_Linear] = []
+        self.flow_atoms: list[tuple[int, clingo.Symbol]] = []   # inflow / inflow_at atoms
+        self.cache: dict = {}
+        self.values: dict[str, Fraction] | None = None  # the solution of the last accepted check
+        self.stats = {"checks": 0, "nogoods": 0, "z3 calls": 0, "unknown": 0, "time": 0.0}
+        self._seen: set[int] = set()
+        self._known: set[clingo.Symbol] = set()
+
+    # ------------------------------------------------------------ clingo hooks
+
+    def init(self, init: clingo.PropagateInit) -> None:
+        init.check_mode = clingo.PropagatorCheckMode.Total
+        for atom in init.theory_atoms:
+            if atom.term.name != "sum" or atom.literal in self._seen:
+                continue
+            self._seen.add(atom.literal)
+            op, guard = atom.guard
+            elements = [(tuple(init.solver_literal(c) for c in e.condition), *_term(e.terms[0]))
+                        for e in atom.elements]
+            self.linear.append(_Linear(init.solver_literal(atom.literal), elements, op,
+                                       _number(guard)))
+        for name, arity in (("inflow", 2), ("inflow_at", 5)):
+            for sa in init.symbolic_atoms.by_signature(name, arity):
+                if sa.symbol not in self._known:
+                    self._known.add(sa.symbol)
+                    self.flow_atoms.append((init.solver_literal(sa.literal), sa.symbol))
+
+    def check(self, control: clingo.PropagateControl) -> None:
+        true = control.assignment.is_true
+        flows = [(lit, sym) for lit, sym in self.flow_atoms if true(lit)]
+        if not flows:
+            self.values = None
+            return
+        started = time.perf_counter()
+        self.stats["checks"] += 1
+        system, reasons = System(), []
+        for index, c in enumerate(self.linear):
+            if true(c.literal):
+                present = tuple(k for k, (cond, _, _) in enumerate(c.elements) if all(map(true, cond)))
+                system.add(self._linear(index, c, present), c.op, 1 << len(reasons))
+                reasons.append([c.literal] + [lit if true(lit) else -lit
+                                              for cond, _, _ in c.elements for lit in cond])
+        for lit, sym in flows:
+            for poly, op in self._flow(sym):
+                system.add(poly, op, 1 << len(reasons))
+            reasons.append([lit])
+        conflict = self._solve(system.reduce())
+        self.stats["time"] += time.perf_counter() - started
+        if conflict is None:
+            return
+        self.values = None
+        self.stats["nogoods"] += 1
+        nogood = sorted({-lit for i in range(conflict.bit_length()) if conflict >> i & 1
+                         for lit in reasons[i]})
+        if control.add_clause(nogood):
+            control.propagate()
+
+    # ------------------------------------------------------------ solving
+
+    def _solve(self, residual: Residual) -> int | None:
+        """Solve a reduced system: None and ``self.values`` set, or the reasons
+        of a conflict."""
+        if residual.conflict is not None:
+            return residual.conflict
+        if residual.linear:
+            free = _solve_linear(residual.constraints)
+            if free is not None:
+                self.values = residual.values(free)
+                return None
+        self.stats["z3 calls"] += 1
+        from .z3check import solve
+        outcome, found = solve(residual.constraints, CHECK_TIMEOUT_MS)
+        if outcome == "sat":
+            self.values = residual.values(found)
+            return None
+        if outcome == "unknown":                 # give up on this assignment
+            self.stats["unknown"] += 1
+        return found
+
+    # ------------------------------------------------------------ constraints
+
+    def _linear(self, index: int, c: _Linear, present: tuple[int, ...]) -> Poly:
+        key = (index, present)
+        found = self.cache.get(key)
+        if found is None:
+            coeffs: dict[str, Fraction] = {}
+            for k in present:
+                _, coeff, var = c.elements[k]
+                coeffs[var] = coeffs.get(var, 0) + coeff
+            found = self.cache[key] = P.linear(coeffs, -c.bound)
+        return found
+
+    def _flow(self, sym: clingo.Symbol) -> list[tuple[Poly, str]]:
+        """The constraints of ``inflow(X,T)`` (the contribution of context X in
+        step T) or ``inflow_at(X,x,T,P,Q)`` (the same up to P/Q of step T)."""
+        found = self.cache.get(sym)
+        if found is not None:
+            return found
+        args = [a.number for a in sym.arguments]
+        ctx = self.flows.contexts[args[0]]
+        if sym.name == "inflow":
+            step, at, fraction = args[1], args[1], Fraction(1)
+        else:
+            step, at, fraction = args[2], f"at({args[1]})", Fraction(args[3], args[4])
+        target = f"v(contrib({self.flows.terms[ctx.fluent]},{ctx.source}),{at})"
+        duration = P.scale(P.linear({f"tend({step})": Fraction(1), f"tstart({step})": Fraction(-1)}),
+                           fraction)
+        start = {f: P.variable(f"v_initial({t},{step})") for f, t in self.flows.terms.items()}
+        if ctx.exact:
+            value: Poly = {}
+            for coeff in reversed(ctx.poly):
+                value = P.add(P.mul(value, duration), polynomial(coeff, start))
+            found = [(P.add(P.variable(target), value, Fraction(-1)), EQ)]
+        else:
+            found = self.approximation(ctx, target, duration, start, f"{args[0]}_{at}")
+        self.cache[sym] = found
+        return found
+
+    def statistics(self) -> dict:
+        return {k: round(v, 4) if isinstance(v, float) else v for k, v in self.stats.items()}
+
+
+def polynomial(e: Expr, values: dict[Fluent, Poly]) -> Poly:
+    """A polynomial task expression over the fluents ``values``."""
+    if isinstance(e, Fluent):
+        return values[e]
+    if not fluents_of(e):
+        e = simplify(e)
+        return P.constant(e.value if isinstance(e, Num) else Fraction(evaluate(e, {})))
+    args = [polynomial(a, values) for a in e.args]
+    if e.op == "+":
+        out: Poly = {}
+        for a in args:
+            out = P.add(out, a)
+        return out
+    if e.op == "-":
+        out = args[0]
+        for a in args[1:]:
+            out = P.add(out, a, Fraction(-1))
+        return out if len(args) > 1 else P.scale(out, Fraction(-1))
+    if e.op == "neg":
+        return P.scale(args[0], Fraction(-1))
+    if e.op == "*":
+        out = P.constant(1)
+        for a in args:
+            out = P.mul(out, a)
+        return out
+    if e.op == "/" and not P.variables(args[1]):
+        return P.scale(args[0], 1 / args[1].get(P.ONE, Fraction(0)))
+    if e.op == "^" and not P.variables(args[1]):
+        n = args[1].get(P.ONE, Fraction(0))
+        if n.denominator == 1 and n >= 0:
+            return P.power(args[0], int(n))
+    raise ValueError(f"not a polynomial: {e}")
+
+
+def _solve_linear(constraints: list[tuple[Poly, str, int]]) -> dict[str, Fraction] | None:
+    """A solution of a linear residual (clingo-lpx on it alone), or None."""
+    from .ezcsp import _solve_system
+    lines = []
+    for p, op, _ in constraints:
+        terms = [f"{c.numerator}/{c.denominator}*{m[0][0]}" for m, c in p.items() if m]
+        k = -p.get(P.ONE, Fraction(0))
+        lines.append(f"&sum{{ {'; '.join(terms)} }} {op} {k.numerator}/{k.denominator}.")
+    return _solve_system(lines)
+
+
+def _number(term: clingo.TheoryTerm) -> Fraction:
+    """The value of a constant theory term (``3``, ``-3``, ``P/Q``, ``-P/Q``)."""
+    if term.type == clingo.TheoryTermType.Number:
+        return Fraction(term.number)
+    args = [_number(a) for a in term.arguments]
+    if term.name == "-":
+        return -args[0] if len(args) == 1 else args[0] - args[1]
+    if term.name == "+":
+        return args[0] + args[1]
+    if term.name == "*":
+        return args[0] * args[1]
+    if term.name == "/":
+        return args[0] / args[1]
+    raise ValueError(f"not a number: {term}")
+
+
+def _term(term: clingo.TheoryTerm) -> tuple[Fraction, str]:
+    """(coefficient, variable) of a ``&sum`` element: ``x``, ``-x`` or ``c*x``."""
+    if term.type == clingo.TheoryTermType.Function and term.name == "-" and len(term.arguments) == 1:
+        c, v = _term(term.arguments[0])
+        return -c, v
+    if term.type == clingo.TheoryTermType.Function and term.name == "*" and len(term.arguments) == 2:
+        c, v = _term(term.arguments[1])
+        return _number(term.arguments[0]) * c, v
+    return Fraction(1), str(term)

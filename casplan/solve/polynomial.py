@@ -1,0 +1,131 @@
+"""Exact multivariate polynomials over named real variables.
+
+The constraint systems of the non-linear theory are polynomials in the
+numeric variables of the encoding (``tend(3)``, ``v_initial(d,2)``, ...) with
+rational coefficients. A polynomial is a dict from monomials to coefficients;
+a monomial is a sorted tuple of (variable, power). Values are never mutated
+after they are built, so they can be cached and shared.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Mapping
+
+Mono = tuple[tuple[str, int], ...]
+Poly = dict[Mono, Fraction]
+
+ONE: Mono = ()
+
+
+def constant(value) -> Poly:
+    value = Fraction(value)
+    return {ONE: value} if value else {}
+
+
+def variable(name: str) -> Poly:
+    return {((name, 1),): Fraction(1)}
+
+
+def linear(coeffs: Mapping[str, Fraction], const: Fraction = Fraction(0)) -> Poly:
+    out: Poly = {((x, 1),): Fraction(c) for x, c in coeffs.items() if c}
+    if const:
+        out[ONE] = Fraction(const)
+    return out
+
+
+def add(p: Poly, q: Poly, k: Fraction = Fraction(1)) -> Poly:
+    """p + k*q."""
+    out = dict(p)
+    _accumulate(out, q, k)
+    return out
+
+
+def _accumulate(out: Poly, q: Poly, k: Fraction = Fraction(1)) -> None:
+    for m, c in q.items():
+        v = out.get(m, 0) + k * c
+        if v:
+            out[m] = v
+        else:
+            out.pop(m, None)
+
+
+def scale(p: Poly, k: Fraction) -> Poly:
+    return {m: k * c for m, c in p.items()} if k else {}
+
+
+def _mono_mul(a: Mono, b: Mono) -> Mono:
+    if not a:
+        return b
+    if not b:
+        return a
+    powers = dict(a)
+    for x, n in b:
+        powers[x] = powers.get(x, 0) + n
+    return tuple(sorted(powers.items()))
+
+
+def mul(p: Poly, q: Poly) -> Poly:
+    out: Poly = {}
+    for m1, c1 in p.items():
+        for m2, c2 in q.items():
+            m = _mono_mul(m1, m2)
+            v = out.get(m, 0) + c1 * c2
+            if v:
+                out[m] = v
+            else:
+                out.pop(m, None)
+    return out
+
+
+def power(p: Poly, n: int) -> Poly:
+    out = constant(1)
+    for _ in range(n):
+        out = mul(out, p)
+    return out
+
+
+def variables(p: Poly) -> set[str]:
+    return {x for m in p for x, _ in m}
+
+
+def degree(p: Poly) -> int:
+    return max((sum(n for _, n in m) for m in p), default=0)
+
+
+def substitute(p: Poly, x: str, q: Poly) -> Poly:
+    """``p`` with the variable ``x`` replaced by ``q``."""
+    out: Poly = {}
+    powers: dict[int, Poly] = {}
+    for m, c in p.items():
+        n = next((k for y, k in m if y == x), 0)
+        if not n:
+            _accumulate(out, {m: c})
+            continue
+        if n not in powers:
+            powers[n] = power(q, n)
+        rest = tuple(item for item in m if item[0] != x)
+        _accumulate(out, mul({rest: c}, powers[n]))
+    return out
+
+
+def solvable_for(p: Poly, x: str) -> Fraction | None:
+    """The coefficient of ``x`` when ``p`` is linear in ``x`` with a constant
+    coefficient (so ``p = 0`` can be solved for it), else None."""
+    coeff = None
+    for m in p:
+        for y, n in m:
+            if y == x:
+                if n != 1 or len(m) != 1:
+                    return None
+                coeff = p[m]
+    return coeff
+
+
+def evaluate(p: Poly, values: Mapping[str, Fraction]) -> Fraction:
+    total = Fraction(0)
+    for m, c in p.items():
+        term = c
+        for x, n in m:
+            term *= values.get(x, Fraction(0)) ** n
+        total += term
+    return total

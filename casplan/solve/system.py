@@ -1,0 +1,112 @@
+"""A constraint system of the non-linear theory, reduced exactly before any
+solver sees it.
+
+Each constraint is ``p op 0`` (op ``=``, ``<=`` or ``>=``) for a polynomial p,
+with its reasons: a bit set of the ASP atoms that switched it on. Equalities
+are solved, one after the other, for a variable they contain linearly with a
+constant coefficient; the encoding's equalities mostly carry values from step
+to step and define contributions, so this leaves the end times of the steps
+and little else free. Each solution is substituted everywhere, its reasons
+with it, so what remains says exactly which atoms it depends on. Z3's time on
+the same problem varies tenfold with how it is stated; on the residual it is
+small and steady, and often no solver is needed at all: a comparison that
+became constant is decided here, and a residual that is linear goes to
+clingo-lpx.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+from . import polynomial as P
+from .polynomial import Poly
+
+EQ, LE, GE = "=", "<=", ">="
+_RANK = {"v": 5, "x": 5, "v_final": 4, "v_at": 4, "v_initial": 3, "tstart": 2, "tend": 1}
+
+
+def _pivot_order(name: str) -> tuple:
+    """Which variable an equality is solved for: derived values before times,
+    later end times before earlier ones (the earliest remain free)."""
+    head, _, rest = name.partition("(")
+    index = int(rest[:-1]) if head in ("tend", "tstart") and rest[:-1].isdigit() else 0
+    return _RANK.get(head, 0), index, name
+
+
+@dataclass
+class Residual:
+    """What is left of a system: constraints over its free variables, or the
+    reasons of a constraint that became constant and is false."""
+    constraints: list[tuple[Poly, str, int]] = field(default_factory=list)
+    definitions: dict[str, Poly] = field(default_factory=dict)
+    conflict: int | None = None
+
+    @property
+    def linear(self) -> bool:
+        return all(P.degree(p) <= 1 for p, _, _ in self.constraints)
+
+    def values(self, free: dict[str, Fraction]) -> dict[str, Fraction]:
+        """Every variable's value, given values of the free ones (others 0)."""
+        out = dict(free)
+        out.update({x: P.evaluate(p, free) for x, p in self.definitions.items()})
+        return out
+
+
+class System:
+    def __init__(self) -> None:
+        self.equalities: list[tuple[Poly, int]] = []
+        self.comparisons: list[tuple[Poly, str, int]] = []
+
+    def add(self, poly: Poly, op: str, reasons: int) -> None:
+        if op == EQ:
+            self.equalities.append((poly, reasons))
+        else:
+            self.comparisons.append((poly, op, reasons))
+
+    def reduce(self) -> Residual:
+        defs: dict[str, Poly] = {}
+        why: dict[str, int] = {}
+        users: dict[str, set[str]] = {}        # free variable -> definitions that read it
+
+        def substituted(p: Poly, reasons: int) -> tuple[Poly, int]:
+            for x in P.variables(p) & defs.keys():
+                p = P.substitute(p, x, defs[x])
+                reasons |= why[x]
+            return p, reasons
+
+        def define(x: str, q: Poly, reasons: int) -> None:
+            for y in users.pop(x, ()):
+                if y in defs:
+                    defs[y] = P.substitute(defs[y], x, q)
+                    why[y] |= reasons
+                    for z in P.variables(q):
+                        users.setdefault(z, set()).add(y)
+            defs[x], why[x] = q, reasons
+            for z in P.variables(q):
+                users.setdefault(z, set()).add(x)
+
+        out = Residual(definitions=defs)
+        pending: list[tuple[Poly, str, int]] = []
+        for p, reasons in self.equalities:
+            p, reasons = substituted(p, reasons)
+            candidates = [x for x in P.variables(p) if P.solvable_for(p, x) is not None]
+            if not candidates:
+                pending.append((p, EQ, reasons))
+                continue
+            x = max(candidates, key=_pivot_order)
+            coeff = P.solvable_for(p, x)
+            rest = dict(p)
+            del rest[((x, 1),)]
+            define(x, P.scale(rest, -1 / coeff), reasons)
+        for p, op, reasons in pending + self.comparisons:
+            p, reasons = substituted(p, reasons)
+            if P.variables(p):
+                out.constraints.append((p, op, reasons))
+            elif not _holds(p.get(P.ONE, Fraction(0)), op):
+                out.conflict = reasons
+                return out
+        return out
+
+
+def _holds(value: Fraction, op: str) -> bool:
+    return value == 0 if op == EQ else value <= 0 if op == LE else value >= 0

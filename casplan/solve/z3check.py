@@ -1,0 +1,62 @@
+"""Z3's non-linear real arithmetic on the residual of a constraint system.
+
+Each residual constraint is asserted with its own indicator, so that an
+unsatisfiable residual comes back with an unsat core: the union of the
+reasons of the constraints in it is what the nogood forbids. The solver is
+``QF_NRA`` (nlsat), which, unlike Z3's default, decides these problems
+reliably and keeps assumptions for cores.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+
+import z3
+
+from .polynomial import Poly
+from .system import EQ, LE
+
+
+def solve(constraints: list[tuple[Poly, str, int]], timeout_ms: int):
+    """('sat', values of the variables), or ('unsat' | 'unknown', reasons)."""
+    solver = z3.SolverFor("QF_NRA")
+    solver.set("timeout", timeout_ms)
+    names: dict[str, z3.ArithRef] = {}
+    trackers = {}
+    every = 0
+    for k, (p, op, reasons) in enumerate(constraints):
+        left = _term(p, names)
+        tracker = z3.Bool(f"c{k}")
+        trackers[tracker.get_id()] = reasons
+        every |= reasons
+        solver.assert_and_track(left == 0 if op == EQ else left <= 0 if op == LE else left >= 0,
+                                tracker)
+    outcome = solver.check()
+    if outcome == z3.sat:
+        model = solver.model()
+        return "sat", {x: _fraction(model.eval(v, model_completion=True)) for x, v in names.items()}
+    if outcome == z3.unsat:
+        reasons = 0
+        for b in solver.unsat_core():
+            reasons |= trackers[b.get_id()]
+        return "unsat", reasons
+    return "unknown", every
+
+
+def _term(p: Poly, names: dict[str, z3.ArithRef]) -> z3.ArithRef:
+    parts = []
+    for mono, c in p.items():
+        factors = [z3.RealVal(f"{c.numerator}/{c.denominator}")]
+        for x, n in mono:
+            v = names.get(x)
+            if v is None:
+                v = names[x] = z3.Real(x)
+            factors.extend([v] * n)
+        parts.append(factors[0] if len(factors) == 1 else z3.Product(factors))
+    return z3.Sum(parts) if parts else z3.RealVal(0)
+
+
+def _fraction(v) -> Fraction:
+    """An exact rational, or an irrational algebraic number to 1e-15."""
+    if z3.is_algebraic_value(v):
+        v = v.approx(15)
+    return Fraction(v.numerator_as_long(), v.denominator_as_long())
