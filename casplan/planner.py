@@ -17,6 +17,7 @@ from typing import Callable
 
 from .encode.expansion import refinement
 from .encode.facts import Encoding, Options, encode
+from .errors import UnsupportedError
 from .plan import Plan, PlanStep
 from .task.model import DurativeAction, Task
 
@@ -127,6 +128,9 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
 
 def _solver(encoding: Encoding, options: PlannerOptions):
     if options.solver == "ezcsp":
+        if encoding.flows.nonlinear:
+            raise UnsupportedError("the generate-and-test solver (--solver ezcsp) has linear "
+                                   "constraints only; this task has non-linear change")
         from .solve.ezcsp import GenerateAndTest
         return GenerateAndTest(encoding)
     from .solve.lpx import IncrementalSolver

@@ -75,9 +75,18 @@ def test_identical_tanks_are_interchangeable_and_different_ones_are_not():
     assert "precedes" not in encode(generator_task(), Options(symmetry=False)).facts
 
 
-def test_rates_that_are_fluents_are_not_linear():
-    with pytest.raises(UnsupportedError, match="not a constant"):
-        encode(car_task())
+def test_rates_that_are_fluents_become_flows():
+    """estim tracks a, so v' = a stays linear (lrate); d' = v is the integral of
+    v along the step's flow, a polynomial context for the non-linear theory."""
+    encoding = encode(car_task(), Options(variant="estim"))
+    scale = next(l for l in encoding.facts.splitlines() if l.startswith("scale(a,"))
+    assert f"lrate(moving,v,{scale[8:-2]})." in encoding.facts        # K/L = V/scale = a
+    assert "lrate_coef(moving,v,a,1)." in encoding.facts
+    [ctx] = encoding.flows.contexts.values()
+    assert (ctx.source, str(ctx.fluent)) == ("moving", "(d)") and len(ctx.poly) == 3
+    assert f"flow(moving,d,{ctx.ident})." in encoding.facts
+    # without estim, a is a variable and v' = a is a (trivial) context too
+    assert len(encode(car_task(), Options(variant="basic")).flows.contexts) == 2
 
 
 def test_must_semantics_switch_where_the_validator_does():

@@ -119,9 +119,9 @@ def test_output_never_overwrites_an_input(tmp_path):
 
 def test_unsupported_task_is_a_one_line_error():
     folder = BENCHMARKS / "car-linear"
-    done = casplan("plan", folder / "domain.pddl", folder / "p01.pddl")
+    done = casplan("plan", folder / "domain.pddl", folder / "p01.pddl", "--solver", "ezcsp")
     assert done.returncode == 2 and "Traceback" not in done.stderr
-    assert "not a constant" in done.stderr
+    assert "non-linear change" in done.stderr
 
 
 def test_encode_command():

@@ -12,6 +12,7 @@ values of the answers it accepts.
 """
 from __future__ import annotations
 
+import threading
 import time
 from dataclasses import dataclass
 from fractions import Fraction
@@ -93,13 +94,22 @@ class IncrementalSolver:
             found.append(Answer(model.symbols(shown=True), values))
             return False
 
-        with self.control.solve(on_model=on_model, async_=True) as handle:
-            if not handle.wait(timeout if timeout is not None else -1):
-                handle.cancel()
-                return "timeout", None, time.perf_counter() - started
-            handle.get()
+        # solved in this thread, so that the theories' callbacks run in it too (Z3
+        # imported in clingo's solving thread blocks the interpreter's exit); a
+        # timer interrupts the search at the time limit
+        timer = None
+        if timeout is not None:
+            timer = threading.Timer(timeout, self.control.interrupt)
+            timer.start()
+        try:
+            result = self.control.solve(on_model=on_model)
+        finally:
+            if timer is not None:
+                timer.cancel()
         elapsed = time.perf_counter() - started
-        return ("sat", found[0], elapsed) if found else ("unsat", None, elapsed)
+        if found:
+            return "sat", found[0], elapsed
+        return ("timeout" if result.interrupted else "unsat"), None, elapsed
 
     def statistics(self) -> dict:
         stats = self.control.statistics
