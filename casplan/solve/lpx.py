@@ -45,8 +45,10 @@ class IncrementalSolver:
         self.theory.register(self.control)
         self.nonlinear = None
         if encoding.flows.nonlinear:
+            from .approximate import Approximation
             from .nonlinear import NonlinearTheory
-            self.nonlinear = NonlinearTheory(encoding.flows)
+            self.approximation = Approximation(encoding.flows)
+            self.nonlinear = NonlinearTheory(encoding.flows, self.approximation)
             self.control.register_propagator(self.nonlinear)
         started = time.perf_counter()
         # clingo-lpx's AST rewriting leaves these programs as they are (and, run

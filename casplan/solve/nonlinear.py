@@ -24,7 +24,6 @@ from fractions import Fraction
 import clingo
 
 from ..encode.flows import FlowModel
-from ..task.expr import Expr, Fluent, Num, evaluate, fluents_of, simplify
 from . import polynomial as P
 from .polynomial import Poly
 from .system import EQ, Residual, System
@@ -91,8 +90,8 @@ class NonlinearTheory:
                 reasons.append([c.literal] + [lit if true(lit) else -lit
                                               for cond, _, _ in c.elements for lit in cond])
         for lit, sym in flows:
-            for poly, op in self._flow(sym):
-                system.add(poly, op, 1 << len(reasons))
+            for poly, op, solvable in self._flow(sym):
+                system.add(poly, op, 1 << len(reasons), solvable)
             reasons.append([lit])
         conflict = self._solve(system.reduce())
         self.stats["time"] += time.perf_counter() - started
@@ -140,7 +139,7 @@ class NonlinearTheory:
             found = self.cache[key] = P.linear(coeffs, -c.bound)
         return found
 
-    def _flow(self, sym: clingo.Symbol) -> list[tuple[Poly, str]]:
+    def _flow(self, sym: clingo.Symbol) -> list[tuple[Poly, str, bool]]:
         """The constraints of ``inflow(X,T)`` (the contribution of context X in
         step T) or ``inflow_at(X,x,T,P,Q)`` (the same up to P/Q of step T)."""
         found = self.cache.get(sym)
@@ -159,49 +158,15 @@ class NonlinearTheory:
         if ctx.exact:
             value: Poly = {}
             for coeff in reversed(ctx.poly):
-                value = P.add(P.mul(value, duration), polynomial(coeff, start))
-            found = [(P.add(P.variable(target), value, Fraction(-1)), EQ)]
+                value = P.add(P.mul(value, duration), P.of_expr(coeff, start))
+            found = [(P.add(P.variable(target), value, Fraction(-1)), EQ, True)]
         else:
-            found = self.approximation(ctx, target, duration, start, f"{args[0]}_{at}")
+            found = self.approximation(ctx, target, duration, start, str(at))
         self.cache[sym] = found
         return found
 
     def statistics(self) -> dict:
         return {k: round(v, 4) if isinstance(v, float) else v for k, v in self.stats.items()}
-
-
-def polynomial(e: Expr, values: dict[Fluent, Poly]) -> Poly:
-    """A polynomial task expression over the fluents ``values``."""
-    if isinstance(e, Fluent):
-        return values[e]
-    if not fluents_of(e):
-        e = simplify(e)
-        return P.constant(e.value if isinstance(e, Num) else Fraction(evaluate(e, {})))
-    args = [polynomial(a, values) for a in e.args]
-    if e.op == "+":
-        out: Poly = {}
-        for a in args:
-            out = P.add(out, a)
-        return out
-    if e.op == "-":
-        out = args[0]
-        for a in args[1:]:
-            out = P.add(out, a, Fraction(-1))
-        return out if len(args) > 1 else P.scale(out, Fraction(-1))
-    if e.op == "neg":
-        return P.scale(args[0], Fraction(-1))
-    if e.op == "*":
-        out = P.constant(1)
-        for a in args:
-            out = P.mul(out, a)
-        return out
-    if e.op == "/" and not P.variables(args[1]):
-        return P.scale(args[0], 1 / args[1].get(P.ONE, Fraction(0)))
-    if e.op == "^" and not P.variables(args[1]):
-        n = args[1].get(P.ONE, Fraction(0))
-        if n.denominator == 1 and n >= 0:
-            return P.power(args[0], int(n))
-    raise ValueError(f"not a polynomial: {e}")
 
 
 def _solve_linear(constraints: list[tuple[Poly, str, int]]) -> dict[str, Fraction] | None:

@@ -9,7 +9,9 @@ after they are built, so they can be cached and shared.
 from __future__ import annotations
 
 from fractions import Fraction
-from typing import Mapping
+from typing import Callable, Mapping
+
+from ..task.expr import Expr, Fluent, Num, evaluate as evaluate_expr, fluents_of, simplify
 
 Mono = tuple[tuple[str, int], ...]
 Poly = dict[Mono, Fraction]
@@ -129,3 +131,36 @@ def evaluate(p: Poly, values: Mapping[str, Fraction]) -> Fraction:
             term *= values.get(x, Fraction(0)) ** n
         total += term
     return total
+
+
+def of_expr(e: Expr, values: Mapping[Fluent, Poly],
+            auxiliary: Callable[[str, list[Poly]], Poly] | None = None) -> Poly:
+    """A task expression over the fluents ``values``. Operators that are not
+    polynomial (division by a variable, square root) go to ``auxiliary``,
+    which stands for them by a new variable; without it they are a ValueError."""
+    if isinstance(e, Fluent):
+        return values[e]
+    if not fluents_of(e):
+        e = simplify(e)
+        return constant(e.value if isinstance(e, Num) else Fraction(evaluate_expr(e, {})))
+    args = [of_expr(a, values, auxiliary) for a in e.args]
+    if e.op in ("+", "-", "neg"):
+        out: Poly = {}
+        for i, a in enumerate(args):
+            negative = e.op == "neg" or (e.op == "-" and (i > 0 or len(args) == 1))
+            out = add(out, a, Fraction(-1 if negative else 1))
+        return out
+    if e.op == "*":
+        out = constant(1)
+        for a in args:
+            out = mul(out, a)
+        return out
+    if not variables(args[1]):
+        k = args[1].get(ONE, Fraction(0))
+        if e.op == "/" and k:
+            return scale(args[0], 1 / k)
+        if e.op == "^" and k.denominator == 1 and k >= 0:
+            return power(args[0], int(k))
+    if auxiliary is None:
+        raise ValueError(f"not a polynomial: {e}")
+    return auxiliary(e.op, args)

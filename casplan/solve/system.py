@@ -57,8 +57,11 @@ class System:
         self.equalities: list[tuple[Poly, int]] = []
         self.comparisons: list[tuple[Poly, str, int]] = []
 
-    def add(self, poly: Poly, op: str, reasons: int) -> None:
-        if op == EQ:
+    def add(self, poly: Poly, op: str, reasons: int, solvable: bool = True) -> None:
+        """``poly op 0``; an equality that is not ``solvable`` is kept as it is
+        (substituting a sub-step state of a discretised flow into the next
+        would double the degree at every sub-step)."""
+        if op == EQ and solvable:
             self.equalities.append((poly, reasons))
         else:
             self.comparisons.append((poly, op, reasons))

@@ -1,0 +1,108 @@
+"""Discretised flows: the contribution of a context that has no closed form.
+
+Over a step of duration dt the context's fluents follow x' = F(x); the step is
+split into m sub-steps of h = dt/m. When those fluents have closed forms and
+only the integrand is not a polynomial (a division by a fluent that changes
+linearly), they are exact at every sub-step and the contribution is composite
+Simpson's rule. Otherwise (a rate that depends on its own fluent, such as
+drag) the states follow Heun's method (explicit trapezoid, order 2), and the
+contribution is summed by the same rule, so that a fluent's value and the
+contributions to it agree. Sub-step states and the contribution are variables
+of their own (the states shared by contexts with the same fluents and active
+sources): substituted into each other, their polynomials would double in
+degree at every sub-step and every step. A division or square root gets an
+auxiliary variable (w*b = a; w^2 = a, w >= 0), so that every constraint is a
+polynomial for Z3. The planner doubles m when the validator
+rejects a plan that used a discretised step (``refine``).
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+
+from ..encode.flows import Context, FlowModel
+from ..task.dynamics import closed_form
+from ..task.expr import Fluent
+from . import polynomial as P
+from .polynomial import Poly
+from .system import EQ, GE
+
+SUBSTEPS = 2
+MAX_SUBSTEPS = 64
+
+
+class Approximation:
+    """The constraints of discretised contexts at the current resolution."""
+
+    def __init__(self, flows: FlowModel):
+        self.flows = flows
+        self.terms = flows.terms
+        self.substeps = SUBSTEPS
+        self.names: dict[tuple, int] = {}
+
+    def refine(self) -> bool:
+        """Halve the sub-steps; False once they are as fine as allowed."""
+        if self.substeps >= MAX_SUBSTEPS:
+            return False
+        self.substeps *= 2
+        return True
+
+    def __call__(self, ctx: Context, target: str, duration: Poly, start: dict[Fluent, Poly],
+                 at: str) -> list[tuple[Poly, str, bool]]:
+        m = self.substeps
+        h = P.scale(duration, Fraction(1, m))
+        out: list[tuple[Poly, str, bool]] = []
+        drivers = frozenset(s for s in (ctx.source, *ctx.present)
+                            if self.flows.sources[s].keys() & ctx.rates.keys())
+        key = (frozenset(ctx.rates), drivers, at)          # what the states follow
+        ident = self.names.setdefault(key, len(self.names))
+
+        def auxiliary(op: str, args: list[Poly]) -> Poly:
+            w = P.variable(f"x(w,{ctx.ident},{at},{len(out)})")
+            if op == "/":
+                out.append((P.add(P.mul(w, args[1]), args[0], Fraction(-1)), EQ, False))
+            elif op == "sqrt":
+                out.append((P.add(P.mul(w, w), args[0], Fraction(-1)), EQ, False))
+                out.append((w, GE, False))
+            else:
+                raise ValueError(f"no polynomial form for {op}")
+            return w
+
+        def rate(state: dict[Fluent, Poly]) -> Poly:
+            return P.of_expr(ctx.rate, state, auxiliary)
+
+        total: Poly = {}
+        flows = closed_form(ctx.rates)
+        if flows is not None:
+            def state(t: Poly) -> dict[Fluent, Poly]:
+                values = dict(start)
+                for f, poly in flows.items():
+                    value: Poly = {}
+                    for coeff in reversed(poly):
+                        value = P.add(P.mul(value, t), P.of_expr(coeff, start))
+                    values[f] = value
+                return values
+            for j in range(m):
+                for k, weight in ((2 * j, 1), (2 * j + 1, 4), (2 * j + 2, 1)):
+                    total = P.add(total, P.scale(rate(state(P.scale(h, Fraction(k, 2)))),
+                                                 Fraction(weight, 6)))
+        else:
+            x = dict(start)
+            for j in range(m):
+                slope = {f: P.of_expr(e, x, auxiliary) for f, e in ctx.rates.items()}
+                guess = {**x, **{f: self._state(out, f"x({ident},g{j},{self.terms[f]})",
+                                                P.add(x[f], P.mul(h, slope[f])))
+                                 for f in ctx.rates}}
+                slope2 = {f: P.of_expr(e, guess, auxiliary) for f, e in ctx.rates.items()}
+                total = P.add(total, P.scale(P.add(rate(x), rate(guess)), Fraction(1, 2)))
+                x = {**x, **{f: self._state(out, f"x({ident},s{j},{self.terms[f]})",
+                                            P.add(x[f], P.scale(P.mul(h, P.add(slope[f], slope2[f])),
+                                                                Fraction(1, 2))))
+                             for f in ctx.rates}}
+        out.append((P.add(P.variable(target), P.mul(h, total), Fraction(-1)), EQ, False))
+        return out
+
+    @staticmethod
+    def _state(out: list, name: str, value: Poly) -> Poly:
+        """A sub-step state as a variable of its own, equal to ``value``."""
+        out.append((P.add(P.variable(name), value, Fraction(-1)), EQ, False))
+        return P.variable(name)
