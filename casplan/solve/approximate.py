@@ -1,7 +1,9 @@
 """Discretised flows: the contribution of a context that has no closed form.
 
 Over a step of duration dt the context's fluents follow x' = F(x); the step is
-split into m sub-steps of h = dt/m. When those fluents have closed forms and
+split into m sub-steps of h = dt/m, and h is bounded by a length H (so that an
+explicit method stays stable and close: the search would otherwise use the
+error of a long sub-step to its advantage). When those fluents have closed forms and
 only the integrand is not a polynomial (a division by a fluent that changes
 linearly), they are exact at every sub-step and the contribution is composite
 Simpson's rule. Otherwise (a rate that depends on its own fluent, such as
@@ -12,8 +14,9 @@ of their own (the states shared by contexts with the same fluents and active
 sources): substituted into each other, their polynomials would double in
 degree at every sub-step and every step. A division or square root gets an
 auxiliary variable (w*b = a; w^2 = a, w >= 0), so that every constraint is a
-polynomial for Z3. The planner doubles m when the validator
-rejects a plan that used a discretised step (``refine``).
+polynomial for Z3. The planner halves H and doubles m (so that steps may stay
+as long) when the validator rejects a plan that used a discretised step
+(``refine``).
 """
 from __future__ import annotations
 
@@ -24,10 +27,11 @@ from ..task.dynamics import closed_form
 from ..task.expr import Fluent
 from . import polynomial as P
 from .polynomial import Poly
-from .system import EQ, GE
+from .system import EQ, GE, LE
 
-SUBSTEPS = 2
-MAX_SUBSTEPS = 64
+SUBSTEPS = 8
+LENGTH = Fraction(2)         # of a sub-step, at most
+MAX_SUBSTEPS = 128
 
 
 class Approximation:
@@ -37,32 +41,41 @@ class Approximation:
         self.flows = flows
         self.terms = flows.terms
         self.substeps = SUBSTEPS
+        self.length = LENGTH
         self.names: dict[tuple, int] = {}
 
     def refine(self) -> bool:
-        """Halve the sub-steps; False once they are as fine as allowed."""
+        """Sub-steps half as long; False once they are as fine as allowed."""
         if self.substeps >= MAX_SUBSTEPS:
             return False
         self.substeps *= 2
+        self.length /= 2
         return True
 
+    def describe(self) -> str:
+        return f"{self.substeps} sub-steps of at most {float(self.length):g} per step"
+
     def __call__(self, ctx: Context, target: str, duration: Poly, start: dict[Fluent, Poly],
-                 at: str) -> list[tuple[Poly, str, bool]]:
+                 at: str) -> list[tuple[Poly, str, str | None]]:
+        """The constraints ``(poly, op, variable it defines)`` of context ``ctx``
+        over a step (or part of one) of the given duration."""
         m = self.substeps
         h = P.scale(duration, Fraction(1, m))
-        out: list[tuple[Poly, str, bool]] = []
+        out: list[tuple[Poly, str, str | None]] = [(P.add(h, P.constant(self.length), Fraction(-1)),
+                                                    LE, None)]
         drivers = frozenset(s for s in (ctx.source, *ctx.present)
                             if self.flows.sources[s].keys() & ctx.rates.keys())
         key = (frozenset(ctx.rates), drivers, at)          # what the states follow
         ident = self.names.setdefault(key, len(self.names))
 
         def auxiliary(op: str, args: list[Poly]) -> Poly:
-            w = P.variable(f"x(w,{ctx.ident},{at},{len(out)})")
+            name = f"x(w,{ctx.ident},{at},{len(out)})"
+            w = P.variable(name)
             if op == "/":
-                out.append((P.add(P.mul(w, args[1]), args[0], Fraction(-1)), EQ, False))
+                out.append((P.add(P.mul(w, args[1]), args[0], Fraction(-1)), EQ, name))
             elif op == "sqrt":
-                out.append((P.add(P.mul(w, w), args[0], Fraction(-1)), EQ, False))
-                out.append((w, GE, False))
+                out.append((P.add(P.mul(w, w), args[0], Fraction(-1)), EQ, name))
+                out.append((w, GE, None))
             else:
                 raise ValueError(f"no polynomial form for {op}")
             return w
@@ -98,11 +111,11 @@ class Approximation:
                                             P.add(x[f], P.scale(P.mul(h, P.add(slope[f], slope2[f])),
                                                                 Fraction(1, 2))))
                              for f in ctx.rates}}
-        out.append((P.add(P.variable(target), P.mul(h, total), Fraction(-1)), EQ, False))
+        out.append((P.add(P.variable(target), P.mul(h, total), Fraction(-1)), EQ, target))
         return out
 
     @staticmethod
     def _state(out: list, name: str, value: Poly) -> Poly:
         """A sub-step state as a variable of its own, equal to ``value``."""
-        out.append((P.add(P.variable(name), value, Fraction(-1)), EQ, False))
+        out.append((P.add(P.variable(name), value, Fraction(-1)), EQ, name))
         return P.variable(name)

@@ -100,6 +100,8 @@ class IncrementalSolver:
         # imported in clingo's solving thread blocks the interpreter's exit); a
         # timer interrupts the search at the time limit
         timer = None
+        if self.nonlinear is not None:
+            self.nonlinear.deadline = None if timeout is None else started + timeout
         if timeout is not None:
             timer = threading.Timer(timeout, self.control.interrupt)
             timer.start()

@@ -29,6 +29,7 @@ from .polynomial import Poly
 from .system import EQ, Residual, System
 
 CHECK_TIMEOUT_MS = 20_000
+APPROXIMATE_TIMEOUT_MS = 500     # Z3 on a discretised residual the numeric solver failed on
 
 
 @dataclass
@@ -51,6 +52,7 @@ class NonlinearTheory:
         self.flow_atoms: list[tuple[int, clingo.Symbol]] = []   # inflow / inflow_at atoms
         self.cache: dict = {}
         self.values: dict[str, Fraction] | None = None  # the solution of the last accepted check
+        self.deadline: float | None = None      # perf_counter time at which to give up
         self.stats = {"checks": 0, "nogoods": 0, "z3 calls": 0, "unknown": 0, "time": 0.0}
         self._seen: set[int] = set()
         self._known: set[clingo.Symbol] = set()
@@ -82,7 +84,7 @@ class NonlinearTheory:
             return
         started = time.perf_counter()
         self.stats["checks"] += 1
-        system, reasons = System(), []
+        system, reasons, approximate = System(), [], 0
         for index, c in enumerate(self.linear):
             if true(c.literal):
                 present = tuple(k for k, (cond, _, _) in enumerate(c.elements) if all(map(true, cond)))
@@ -90,10 +92,12 @@ class NonlinearTheory:
                 reasons.append([c.literal] + [lit if true(lit) else -lit
                                               for cond, _, _ in c.elements for lit in cond])
         for lit, sym in flows:
-            for poly, op, solvable in self._flow(sym):
-                system.add(poly, op, 1 << len(reasons), solvable)
+            for poly, op, defines in self._flow(sym):
+                system.add(poly, op, 1 << len(reasons), defines)
+            if not self.flows.contexts[sym.arguments[0].number].exact:
+                approximate |= 1 << len(reasons)
             reasons.append([lit])
-        conflict = self._solve(system.reduce())
+        conflict = self._solve(system.reduce(), bool(approximate))
         self.stats["time"] += time.perf_counter() - started
         if conflict is None:
             return
@@ -101,12 +105,14 @@ class NonlinearTheory:
         self.stats["nogoods"] += 1
         nogood = sorted({-lit for i in range(conflict.bit_length()) if conflict >> i & 1
                          for lit in reasons[i]})
-        if control.add_clause(nogood):
+        # a conflict that involves a discretised flow holds at this resolution
+        # only, or was not proven at all: it is forgotten after this search
+        if control.add_clause(nogood, tag=bool(conflict & approximate)):
             control.propagate()
 
     # ------------------------------------------------------------ solving
 
-    def _solve(self, residual: Residual) -> int | None:
+    def _solve(self, residual: Residual, approximate: bool) -> int | None:
         """Solve a reduced system: None and ``self.values`` set, or the reasons
         of a conflict."""
         if residual.conflict is not None:
@@ -116,9 +122,20 @@ class NonlinearTheory:
             if free is not None:
                 self.values = residual.values(free)
                 return None
+        timeout = CHECK_TIMEOUT_MS
+        if approximate:
+            from .numeric import solve as numeric
+            start = _solve_linear([c for c in residual.constraints if P.degree(c[0]) <= 1]) or {}
+            found = numeric(residual.constraints, start)
+            if found is not None:
+                self.values = residual.values(found)
+                return None
+            timeout = APPROXIMATE_TIMEOUT_MS
         self.stats["z3 calls"] += 1
         from .z3check import solve
-        outcome, found = solve(residual.constraints, CHECK_TIMEOUT_MS)
+        if self.deadline is not None:
+            timeout = min(timeout, int(1000 * (self.deadline - time.perf_counter())))
+        outcome, found = solve(residual.constraints, timeout)
         if outcome == "sat":
             self.values = residual.values(found)
             return None
@@ -139,7 +156,7 @@ class NonlinearTheory:
             found = self.cache[key] = P.linear(coeffs, -c.bound)
         return found
 
-    def _flow(self, sym: clingo.Symbol) -> list[tuple[Poly, str, bool]]:
+    def _flow(self, sym: clingo.Symbol) -> list[tuple[Poly, str, str | None]]:
         """The constraints of ``inflow(X,T)`` (the contribution of context X in
         step T) or ``inflow_at(X,x,T,P,Q)`` (the same up to P/Q of step T)."""
         found = self.cache.get(sym)
@@ -159,7 +176,7 @@ class NonlinearTheory:
             value: Poly = {}
             for coeff in reversed(ctx.poly):
                 value = P.add(P.mul(value, duration), P.of_expr(coeff, start))
-            found = [(P.add(P.variable(target), value, Fraction(-1)), EQ, True)]
+            found = [(P.add(P.variable(target), value, Fraction(-1)), EQ, None)]
         else:
             found = self.approximation(ctx, target, duration, start, str(at))
         self.cache[sym] = found
@@ -169,11 +186,11 @@ class NonlinearTheory:
         return {k: round(v, 4) if isinstance(v, float) else v for k, v in self.stats.items()}
 
 
-def _solve_linear(constraints: list[tuple[Poly, str, int]]) -> dict[str, Fraction] | None:
+def _solve_linear(constraints) -> dict[str, Fraction] | None:
     """A solution of a linear residual (clingo-lpx on it alone), or None."""
     from .ezcsp import _solve_system
     lines = []
-    for p, op, _ in constraints:
+    for p, op, *_ in constraints:
         terms = [f"{c.numerator}/{c.denominator}*{m[0][0]}" for m, c in p.items() if m]
         k = -p.get(P.ONE, Fraction(0))
         lines.append(f"&sum{{ {'; '.join(terms)} }} {op} {k.numerator}/{k.denominator}.")

@@ -25,7 +25,7 @@ EQ, LE, GE = "=", "<=", ">="
 _RANK = {"v": 5, "x": 5, "v_final": 4, "v_at": 4, "v_initial": 3, "tstart": 2, "tend": 1}
 
 
-def _pivot_order(name: str) -> tuple:
+def pivot_order(name: str) -> tuple:
     """Which variable an equality is solved for: derived values before times,
     later end times before earlier ones (the earliest remain free)."""
     head, _, rest = name.partition("(")
@@ -35,15 +35,16 @@ def _pivot_order(name: str) -> tuple:
 
 @dataclass
 class Residual:
-    """What is left of a system: constraints over its free variables, or the
-    reasons of a constraint that became constant and is false."""
-    constraints: list[tuple[Poly, str, int]] = field(default_factory=list)
+    """What is left of a system: constraints ``(poly, op, reasons, defines)``
+    over its free variables (``defines`` names the variable a kept definition
+    defines), or the reasons of a constraint that became constant and false."""
+    constraints: list[tuple[Poly, str, int, str | None]] = field(default_factory=list)
     definitions: dict[str, Poly] = field(default_factory=dict)
     conflict: int | None = None
 
     @property
     def linear(self) -> bool:
-        return all(P.degree(p) <= 1 for p, _, _ in self.constraints)
+        return all(P.degree(p) <= 1 for p, *_ in self.constraints)
 
     def values(self, free: dict[str, Fraction]) -> dict[str, Fraction]:
         """Every variable's value, given values of the free ones (others 0)."""
@@ -55,16 +56,21 @@ class Residual:
 class System:
     def __init__(self) -> None:
         self.equalities: list[tuple[Poly, int]] = []
-        self.comparisons: list[tuple[Poly, str, int]] = []
+        self.comparisons: list[tuple[Poly, str, int, str | None]] = []
+        self.protected: set[str] = set()
 
-    def add(self, poly: Poly, op: str, reasons: int, solvable: bool = True) -> None:
-        """``poly op 0``; an equality that is not ``solvable`` is kept as it is
-        (substituting a sub-step state of a discretised flow into the next
-        would double the degree at every sub-step)."""
-        if op == EQ and solvable:
+    def add(self, poly: Poly, op: str, reasons: int, defines: str | None = None) -> None:
+        """``poly op 0``. An equality that ``defines`` a variable is kept as it
+        is and the variable is never eliminated: substituting one sub-step
+        state of a discretised flow into the next would double the degree of
+        the polynomials at every sub-step."""
+        if defines is not None:
+            self.protected.add(defines)
+            self.comparisons.append((poly, op, reasons, defines))
+        elif op == EQ:
             self.equalities.append((poly, reasons))
         else:
-            self.comparisons.append((poly, op, reasons))
+            self.comparisons.append((poly, op, reasons, None))
 
     def reduce(self) -> Residual:
         defs: dict[str, Poly] = {}
@@ -89,22 +95,23 @@ class System:
                 users.setdefault(z, set()).add(x)
 
         out = Residual(definitions=defs)
-        pending: list[tuple[Poly, str, int]] = []
+        pending: list[tuple[Poly, str, int, str | None]] = []
         for p, reasons in self.equalities:
             p, reasons = substituted(p, reasons)
-            candidates = [x for x in P.variables(p) if P.solvable_for(p, x) is not None]
+            candidates = [x for x in P.variables(p) - self.protected
+                          if P.solvable_for(p, x) is not None]
             if not candidates:
-                pending.append((p, EQ, reasons))
+                pending.append((p, EQ, reasons, None))
                 continue
-            x = max(candidates, key=_pivot_order)
+            x = max(candidates, key=pivot_order)
             coeff = P.solvable_for(p, x)
             rest = dict(p)
             del rest[((x, 1),)]
             define(x, P.scale(rest, -1 / coeff), reasons)
-        for p, op, reasons in pending + self.comparisons:
+        for p, op, reasons, defines in pending + self.comparisons:
             p, reasons = substituted(p, reasons)
             if P.variables(p):
-                out.constraints.append((p, op, reasons))
+                out.constraints.append((p, op, reasons, defines))
             elif not _holds(p.get(P.ONE, Fraction(0)), op):
                 out.conflict = reasons
                 return out

@@ -12,18 +12,22 @@ from fractions import Fraction
 
 import z3
 
+from . import polynomial as P
 from .polynomial import Poly
-from .system import EQ, LE
+from .system import EQ, LE, pivot_order
 
 
-def solve(constraints: list[tuple[Poly, str, int]], timeout_ms: int):
+def solve(constraints: list[tuple[Poly, str, int, str | None]], timeout_ms: int):
     """('sat', values of the variables), or ('unsat' | 'unknown', reasons)."""
     solver = z3.SolverFor("QF_NRA")
-    solver.set("timeout", timeout_ms)
-    names: dict[str, z3.ArithRef] = {}
+    solver.set("timeout", max(1, timeout_ms))
+    # nlsat's time depends on the order of the variables: times first, as
+    # the steps follow each other, then the values that follow from them
+    names = {x: z3.Real(x) for x in sorted(set().union(*(P.variables(p) for p, *_ in constraints)),
+                                          key=pivot_order)}
     trackers = {}
     every = 0
-    for k, (p, op, reasons) in enumerate(constraints):
+    for k, (p, op, reasons, _) in enumerate(constraints):
         left = _term(p, names)
         tracker = z3.Bool(f"c{k}")
         trackers[tracker.get_id()] = reasons
@@ -47,10 +51,7 @@ def _term(p: Poly, names: dict[str, z3.ArithRef]) -> z3.ArithRef:
     for mono, c in p.items():
         factors = [z3.RealVal(f"{c.numerator}/{c.denominator}")]
         for x, n in mono:
-            v = names.get(x)
-            if v is None:
-                v = names[x] = z3.Real(x)
-            factors.extend([v] * n)
+            factors.extend([names[x]] * n)
         parts.append(factors[0] if len(factors) == 1 else z3.Product(factors))
     return z3.Sum(parts) if parts else z3.RealVal(0)
 
