@@ -2,11 +2,13 @@
 (the paper's "discretize and validate", section 4).
 
 For each horizon (number of steps) the encoding is solved; an answer set gives
-a timed plan, which casplan's validator checks. A plan it rejects because an
-invariant fails, or an event fires, between two steps is never reported: the
-step is expanded at the failing instant (new numeric variables for the fluents
-there, the violated condition as a constraint on them) and the horizon is
-solved again. No plan at a horizon means the next one is tried.
+a timed plan, which casplan's validator checks. A plan it rejects is never
+reported. Where an invariant fails, or an event fires or a process switches,
+inside a step, the step is expanded at that instant (new numeric variables for
+the fluents there, the condition as a constraint on them); where the plan
+relied on discretised flows, their sub-steps are made finer; otherwise the
+candidate is forbidden; and the horizon is solved again (casplan/encode/
+expansion.py). No plan at a horizon means the next one is tried.
 """
 from __future__ import annotations
 
@@ -15,7 +17,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Callable
 
-from .encode.expansion import refinement
+from .encode.expansion import forbid, refinement
 from .encode.facts import Encoding, Options, encode
 from .errors import UnsupportedError
 from .plan import Plan, PlanStep
@@ -56,6 +58,9 @@ class Result:
     progress: list[Progress] = field(default_factory=list)
     times: dict = field(default_factory=dict)
     report: object = None
+    refinements: dict = field(default_factory=dict)   # kind -> how many
+    flows: str = "exact"             # how the plan's flows were computed
+    parts: dict = field(default_factory=dict)         # kind of contribution -> which
 
 
 class Deadline:
@@ -97,17 +102,23 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
         if on_progress:
             on_progress(p)
 
+    refinements = {"checkpoint": 0, "discretise": 0, "forbid": 0}
+
+    def result(found, status, steps, message="", report=None, flows="exact") -> Result:
+        return Result(found, status, steps, message, progress, times, report, refinements, flows,
+                      encoding.flows.kinds)
+
     last = 0
     for steps in horizons(options):
         last = steps
         ground = solver.extend(steps - 1)
         for _ in range(MAX_EXPANSIONS + 1):
             if deadline.passed():
-                return Result(None, "timeout", steps, "time limit reached", progress, times)
+                return result(None, "timeout", steps, "time limit reached")
             status, answer, solve_time = solver.solve(deadline.left())
             if status == "timeout":
                 note(Progress(steps, "timeout", ground, solve_time, solver.statistics()))
-                return Result(None, "timeout", steps, "time limit reached", progress, times)
+                return result(None, "timeout", steps, "time limit reached")
             if status == "unsat":
                 note(Progress(steps, "no plan", ground, solve_time, solver.statistics()))
                 break
@@ -117,13 +128,23 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
             times["validate"] = times.get("validate", 0.0) + time.perf_counter() - checked
             if report.valid:
                 note(Progress(steps, "plan", ground, solve_time, solver.statistics()))
-                return Result(found, "plan", steps, "", progress, times, report)
+                approximate = any(a.name == "inflow" and not
+                                  encoding.flows.contexts[a.arguments[0].number].exact
+                                  for a in answer.atoms)
+                return result(found, "plan", steps, report=report,
+                              flows=f"approximate ({solver.approximation.describe()})"
+                              if approximate else "exact")
             note(Progress(steps, f"rejected ({report.category}: {report.message})", ground,
                           solve_time, solver.statistics()))
             started = time.perf_counter()
-            solver.refine(*refinement(encoding, answer, report, len(progress)))
+            step = refinement(encoding, answer, report, len(progress))
+            if step.kind == "discretise" and not solver.approximation.refine():
+                step = forbid(encoding, answer, len(progress))
+            refinements[step.kind] += 1
+            if step.kind != "discretise":
+                solver.refine(step.text, step.parts)
             ground = time.perf_counter() - started
-    return Result(None, "bound", last, f"no plan with at most {last} steps", progress, times)
+    return result(None, "bound", last, f"no plan with at most {last} steps")
 
 
 def _solver(encoding: Encoding, options: PlannerOptions):

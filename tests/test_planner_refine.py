@@ -32,7 +32,9 @@ def test_checkpoint_constrains_the_fluents_inside_a_step(bound):
     condition = Compare(">=", FUEL, num(bound))
     report = Report(False, "invariant", "made up", time=end, condition=condition,
                     source="(generate gen)", instant=float(instant))
-    solver.refine(*refinement(encoding, answer, report, 1))
+    step = refinement(encoding, answer, report, 1)
+    assert step.kind == "checkpoint"
+    solver.refine(step.text, step.parts)
     status, answer = solver.solve(30)[:2]
     assert status == ("sat" if bound == 400 else "unsat")
     if status == "unsat":
@@ -48,6 +50,8 @@ def test_other_rejections_forbid_the_candidate():
     status, answer = first_answer(solver, 2)
     before = extract(encoding, answer)
     report = Report(False, "goal-not-satisfied", "made up", time=Fraction(1000))
-    solver.refine(*refinement(encoding, answer, report, 1))
+    step = refinement(encoding, answer, report, 1)
+    assert step.kind == "forbid"
+    solver.refine(step.text, step.parts)
     status, answer = solver.solve(30)[:2]
     assert status == "unsat" or extract(encoding, answer) != before

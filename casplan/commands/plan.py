@@ -73,6 +73,8 @@ def run(args) -> int:
         times = {"parse+ground": loaded, **result.times, "total": total}
         print("casplan: times " + ", ".join(f"{k} {v:.4f} s" for k, v in times.items()),
               file=sys.stderr)
+        for line in _flow_report(result):
+            print("casplan: " + line, file=sys.stderr)
     if output is not None and text is not None:
         output.write_text(text)
     if args.json:
@@ -82,6 +84,26 @@ def run(args) -> int:
     else:
         print(f"casplan: {result.message}", file=sys.stderr)
     return 0 if text is not None else 1
+
+
+def _flow_report(result) -> list[str]:
+    """Which contributions are exact and which approximate, what refined the
+    encoding, and what the non-linear theory learned."""
+    lines = [f"contributions: {kind} ({len(items)}): {'; '.join(items)}"
+             for kind, items in result.parts.items()]
+    r = result.refinements
+    lines.append(f"refinements: {r.get('checkpoint', 0)} expansions at checkpoints, "
+                 f"{r.get('discretise', 0)} finer discretisations, "
+                 f"{r.get('forbid', 0)} candidates forbidden")
+    theory = {k: v for k, v in (result.progress[-1].stats if result.progress else {}).items()
+              if k.startswith("z3")}
+    if theory:
+        lines.append(f"non-linear theory: {theory.get('z3 checks', 0)} checks, "
+                     f"{theory.get('z3 nogoods', 0)} nogoods learned, "
+                     f"{theory.get('z3 calls', 0)} Z3 calls, {theory.get('z3 time', 0):.3f} s")
+    if result.plan is not None:
+        lines.append(f"plan flows: {result.flows}")
+    return lines
 
 
 def printed(task, found, tolerance: float) -> str:
@@ -102,7 +124,8 @@ def _as_json(result, text, loaded: float, total: float) -> dict:
                   "duration": None if s.duration is None else float(s.duration)}
                  for s in sorted(result.plan.steps, key=lambda s: s.time)]
     return {"status": result.status, "message": result.message, "steps": result.steps,
-            "plan": steps, "text": text,
+            "plan": steps, "text": text, "flows": result.flows, "contributions": result.parts,
+            "refinements": result.refinements,
             "progress": [{"steps": p.steps, "outcome": p.outcome, "ground": p.ground_time,
                           "solve": p.solve_time, **p.stats} for p in result.progress],
             "times": {"parse+ground": loaded, **result.times, "total": total}}

@@ -24,6 +24,7 @@
 #program base.
 #show occurs/2.
 #show active/2.
+#show inflow/2.
 
 holds(F,0) :- init(F).
 &sum{ v_initial(N,0) } = P/Q :- init_value(N,P,Q).
@@ -103,8 +104,15 @@ require(C,final,t) :- inprogr(D,_,t), over_all(D,C).
 1 { active(P,t) ; is_false(P,J,t) : falsifier(P,J,_,_) } 1 :- process(P), enabled(P,t).
 need(L,initial,t) :- active(P,t), process(P), numcond(P,_,L,_).
 need(Lc,final,t) :- active(P,t), process(P), numcond(P,_,_,Lc).
-need(L,initial,t) :- is_false(X,J,t), falsifier(X,J,L,_).
-need(Lc,final,t) :- is_false(P,J,t), process(P), falsifier(P,J,_,Lc).
+need(L,initial,t) :- is_false(X,J,t), falsifier(X,J,L,_), not stopped(X,t).
+% The validator judges a condition exactly where it changes along a flow, and
+% with its slack at happenings: a process that stays off until the end of the
+% step needs its condition false exactly (falsifier_exact(P,J,L)) there, and
+% so at the start of a step that begins where the process stopped by itself
+% (stopped: no planned happening at that instant).
+stopped(P,t) :- process(P), active(P,T0), not active(P,t), not planned(T0), T0 = t-1.
+need(L,initial,t) :- is_false(P,J,t), stopped(P,t), falsifier_exact(P,J,L).
+need(L,final,t) :- is_false(P,J,t), process(P), falsifier_exact(P,J,L).
 
 1 { occurs(E,t) ; is_false(E,J,t) : falsifier(E,J,_,_) } 1 :- event(E), enabled(E,t).
 need(L,final,t) :- is_false(E,J,t), event(E), falsifier(E,J,L,_).

@@ -41,11 +41,13 @@ class Linear:
 @dataclass(frozen=True)
 class Switch:
     """One half-space of a process or event condition: holds (as written at the
-    start of a step, closed at its end) or is false (likewise)."""
+    start of a step, closed at its end) or is false (likewise, and without the
+    slack, where the validator compares exactly)."""
     true: Linear
     true_closed: Linear
     false: Linear
     false_closed: Linear
+    false_exact: Linear
 
 
 def linear(cmp: Compare) -> tuple[dict[Fluent, Fraction], Fraction] | None:
@@ -89,23 +91,27 @@ def switches(cmp: Compare, slack: Fraction, margin: Fraction) -> list[Switch] | 
     coeffs, k = form
     key = tuple(sorted(coeffs.items(), key=lambda i: str(i[0])))
 
-    def lower(bound: Fraction, strict: bool) -> Switch:     # x >= bound (x > bound if strict)
+    def lower(shift: Fraction, strict: bool) -> Switch:     # x >= k (x > k if strict)
+        bound = k - shift
         return Switch(Linear(key, "ge", bound + margin if strict else bound),
                       Linear(key, "ge", bound),
                       Linear(key, "le", bound if strict else bound - margin),
-                      Linear(key, "le", bound))
+                      Linear(key, "le", bound),
+                      Linear(key, "le", k if strict else k - margin))
 
-    def upper(bound: Fraction, strict: bool) -> Switch:     # x <= bound (x < bound if strict)
+    def upper(shift: Fraction, strict: bool) -> Switch:     # x <= k (x < k if strict)
+        bound = k + shift
         return Switch(Linear(key, "le", bound - margin if strict else bound),
                       Linear(key, "le", bound),
                       Linear(key, "ge", bound if strict else bound + margin),
-                      Linear(key, "ge", bound))
+                      Linear(key, "ge", bound),
+                      Linear(key, "ge", k if strict else k + margin))
 
     if cmp.op in (">", ">="):
-        return [lower(k - slack, cmp.op == ">")]
+        return [lower(slack, cmp.op == ">")]
     if cmp.op in ("<", "<="):
-        return [upper(k + slack, cmp.op == "<")]
-    return [lower(k - slack, False), upper(k + slack, False)]
+        return [upper(slack, cmp.op == "<")]
+    return [lower(slack, False), upper(slack, False)]
 
 
 def dnf(cond: Condition) -> list[list[Literal]]:
@@ -247,4 +253,5 @@ class ConditionFacts:
         for j, half in enumerate(halves, 1):
             self.lines.append(f"numcond({term},{j},{self.lin(half.true)},{self.lin(half.true_closed)}).")
             self.lines.append(f"falsifier({term},{j},{self.lin(half.false)},{self.lin(half.false_closed)}).")
+            self.lines.append(f"falsifier_exact({term},{j},{self.lin(half.false_exact)}).")
         return True

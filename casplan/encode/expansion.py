@@ -1,48 +1,124 @@
 """Refining the encoding where the validator rejected a candidate plan.
 
-An invariant (an over-all condition or a global constraint) found false inside
-a step becomes a checkpoint: the condition is required on the fluent values at
-that instant of the step (``#program expansion`` in base.lp). Any other
-rejection forbids the candidate's happenings, so that the search moves on; the
-linear encoding is exact for conjunctive conditions, so only disjunctive or
-otherwise non-convex invariants should ever need the first kind.
+The encoding checks conditions at the two ends of each step; with non-linear
+change a condition can be false in between while true at both ends. So, from
+the validator's report and its trace:
+
+- an invariant (over-all condition, global constraint) false inside a step,
+- an event that fired, or a process that started or stopped, inside a step,
+  which the candidate did not foresee (its numeric conditions crossed their
+  bounds and back within the step)
+
+become a checkpoint at that instant, tstart + f * (tend - tstart) for the
+fraction f of the step: the fluents there become numeric variables whose
+value is the step's flow at f of its duration, and the condition is required
+on them (``#program expansion`` in base.lp; paper, section 4). A rejection of
+a plan whose flows were discretised refines the discretisation instead
+(``discretise``), and any other rejection forbids the candidate's happenings,
+so that the search moves on.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from fractions import Fraction
 
 from .facts import Encoding
 from .names import rational
 
+EDGE = Fraction(1, 1000)    # fractions this close to a step's ends are its ends
 
-def refinement(encoding: Encoding, answer, report, count: int) -> tuple[str, list]:
-    """Program text and the parts to ground for refinement number ``count``."""
+
+@dataclass
+class Refinement:
+    kind: str                                   # 'checkpoint', 'discretise' or 'forbid'
+    text: str = ""
+    parts: list = field(default_factory=list)
+    reason: str = ""
+
+
+def refinement(encoding: Encoding, answer, report, count: int) -> Refinement:
+    """What to add for refinement number ``count`` after ``report`` rejected ``answer``."""
     part = f"refinement_{count}"
-    point = _checkpoint(encoding, answer, report)
-    if point is None:
-        body = ", ".join(f"occurs({h},{t})" for h, t in answer.occurs()
-                         if h.name in ("start", "end") or str(h) in encoding.operators)
-        return f"#program {part}.\n:- {body}.\n", [(part, [])]
-    step, fraction, source = point
-    cond = encoding.conditions.condition(report.condition)
-    text = f"#program {part}.\n" + "\n".join(encoding.conditions.take_new()) + \
-        f"\ncheckpoint({count},{cond},{source},{rational(fraction)}).\n"
-    return text, [(part, []), ("expansion", [count, step])]
+    steps = _steps(answer)
+    point = _invariant(encoding, report, steps)
+    if point is not None:
+        step, fraction, source = point
+        cond = encoding.conditions.condition(report.condition)
+        text = "\n".join(encoding.conditions.take_new()) + \
+            f"\ncheckpoint({count},{cond},{source},{rational(fraction)})."
+        return Refinement("checkpoint", f"#program {part}.\n{text}\n",
+                          [(part, []), ("expansion", [count, step])],
+                          f"{report.source} at {fraction} of step {step}")
+    point = _unforeseen(encoding, report, steps)
+    approximate = _approximate_steps(encoding, answer)
+    if point is not None and not (point[0] in approximate and _near_end(point[1])):
+        step, fraction, term = point
+        return Refinement("checkpoint", f"#program {part}.\ncheckpoint_must({count},{term},"
+                                        f"{rational(fraction)}).\n",
+                          [(part, []), ("expansion", [count, step])],
+                          f"{term} at {fraction} of step {step}")
+    if approximate:
+        return Refinement("discretise", reason=f"steps {sorted(approximate)} are discretised")
+    return forbid(encoding, answer, count)
 
 
-def _checkpoint(encoding: Encoding, answer, report):
-    """(step, fraction of it, source term) of an invariant that fails inside a step."""
-    if report.category != "invariant" or report.instant is None or report.condition is None:
-        return None
-    instant = Fraction(report.instant)
+def forbid(encoding: Encoding, answer, count: int) -> Refinement:
+    part = f"refinement_{count}"
+    body = ", ".join(f"occurs({h},{t})" for h, t in answer.occurs()
+                     if h.name in ("start", "end") or str(h) in encoding.operators)
+    return Refinement("forbid", f"#program {part}.\n:- {body}.\n", [(part, [])])
+
+
+def _steps(answer) -> list[tuple[int, Fraction, Fraction]]:
+    """(step, start time, end time) of the candidate's steps."""
+    out = []
     for name, start in answer.values.items():
-        if not name.startswith("tstart("):
-            continue
-        step = int(name[7:-1])
-        end = answer.values[f"tend({step})"]
+        if name.startswith("tstart("):
+            step = int(name[7:-1])
+            out.append((step, start, answer.values[f"tend({step})"]))
+    return sorted(out)
+
+
+def _inside(steps, instant: Fraction) -> tuple[int, Fraction] | None:
+    """The step with ``instant`` strictly inside it, and the fraction there."""
+    for step, start, end in steps:
         if start < instant < end:
             fraction = ((instant - start) / (end - start)).limit_denominator(10**6)
-            source = encoding.terms.get((report.source or "").strip("()"), "invariant")
             if 0 < fraction < 1:
-                return step, fraction, source
+                return step, fraction
     return None
+
+
+def _near_end(fraction: Fraction) -> bool:
+    return fraction < 50 * EDGE or fraction > 1 - 50 * EDGE
+
+
+def _invariant(encoding: Encoding, report, steps):
+    """(step, fraction, source term) of an invariant that fails inside a step."""
+    if report.category != "invariant" or report.instant is None or report.condition is None:
+        return None
+    found = _inside(steps, Fraction(report.instant))
+    if found is None:
+        return None
+    source = encoding.terms.get((report.source or "").strip("()"), "invariant")
+    return (*found, source)
+
+
+def _unforeseen(encoding: Encoding, report, steps):
+    """(step, fraction, term) of the first event or process switch in the
+    validator's trace that happened inside a step of the candidate."""
+    names = encoding.conditions.names
+    for entry in report.trace:
+        if entry.what not in ("events", "process start", "process stop"):
+            continue
+        found = _inside(steps, Fraction(entry.time))
+        if found is not None and EDGE < found[1] < 1 - EDGE:
+            return (*found, names.ground(entry.names[0].strip("()")))
+    return None
+
+
+def _approximate_steps(encoding: Encoding, answer) -> set[int]:
+    """Steps in which the candidate used a discretised flow."""
+    contexts = encoding.flows.contexts
+    return {a.arguments[1].number for a in answer.atoms
+            if a.name == "inflow" and not contexts[a.arguments[0].number].exact}

@@ -50,7 +50,7 @@ class GenerateAndTest(IncrementalSolver):
         self.control = clingo.Control(["--warn=none", "0"])
         self.encoding = encoding
         self.theory = _NoTheory()
-        self.nonlinear = None
+        self.nonlinear = self.approximation = None
         self.constraints: list[Constraint] = []
         self.tested = 0
         started = time.perf_counter()

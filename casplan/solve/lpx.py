@@ -43,7 +43,7 @@ class IncrementalSolver:
         self.control = clingo.Control(["--warn=none", *arguments])
         self.theory = ClingoLPXTheory()
         self.theory.register(self.control)
-        self.nonlinear = None
+        self.nonlinear = self.approximation = None
         if encoding.flows.nonlinear:
             from .approximate import Approximation
             from .nonlinear import NonlinearTheory

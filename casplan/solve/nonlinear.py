@@ -29,7 +29,7 @@ from .polynomial import Poly
 from .system import EQ, Residual, System
 
 CHECK_TIMEOUT_MS = 20_000
-APPROXIMATE_TIMEOUT_MS = 500     # Z3 on a discretised residual the numeric solver failed on
+APPROXIMATE_TIMEOUT_MS = 200     # Z3 on a discretised residual the numeric solver failed on
 
 
 @dataclass
@@ -159,11 +159,12 @@ class NonlinearTheory:
     def _flow(self, sym: clingo.Symbol) -> list[tuple[Poly, str, str | None]]:
         """The constraints of ``inflow(X,T)`` (the contribution of context X in
         step T) or ``inflow_at(X,x,T,P,Q)`` (the same up to P/Q of step T)."""
-        found = self.cache.get(sym)
-        if found is not None:
-            return found
         args = [a.number for a in sym.arguments]
         ctx = self.flows.contexts[args[0]]
+        key = sym if ctx.exact else (sym, self.approximation.substeps)
+        found = self.cache.get(key)
+        if found is not None:
+            return found
         if sym.name == "inflow":
             step, at, fraction = args[1], args[1], Fraction(1)
         else:
@@ -179,7 +180,7 @@ class NonlinearTheory:
             found = [(P.add(P.variable(target), value, Fraction(-1)), EQ, None)]
         else:
             found = self.approximation(ctx, target, duration, start, str(at))
-        self.cache[sym] = found
+        self.cache[key] = found
         return found
 
     def statistics(self) -> dict:

@@ -9,8 +9,10 @@ auxiliary quotients, contributions) are computed forward from the others
 ("shooting"), which are mostly the end times of the steps, and a damped
 Gauss-Newton method (Levenberg-Marquardt, with a finite-difference Jacobian)
 moves those free variables until every other constraint holds to within
-1e-9 (far below the validator's slack of 1e-4). It starts from a solution of
-the linear constraints. When it fails, nothing is proven: the caller only
+1e-9 (far below the validator's slack of 1e-4). Inequalities are aimed at
+with a small margin (one-sided residuals that are just met have no gradient,
+and the method stalls between them), a pair of opposite inequalities counts
+as an equality. It starts from a solution of the linear constraints. When it fails, nothing is proven: the caller only
 skips the assignment for the current search.
 """
 from __future__ import annotations
@@ -23,6 +25,7 @@ from .polynomial import Poly
 from .system import EQ, LE
 
 TOLERANCE = 1e-9
+MARGIN = 1e-6
 ITERATIONS = 60
 
 
@@ -33,14 +36,14 @@ def solve(constraints, start: dict[str, Fraction]) -> dict[str, Fraction] | None
     if order is None:
         return None
     defined = {x for x, _ in order}
-    rest = [(p, op) for p, op, _, x in constraints if x not in defined]
+    rest = _equalities([(p, op) for p, op, _, x in constraints if x not in defined])
     free = sorted(set().union(*(P.variables(p) for p, _ in rest), *(P.variables(p) for _, p in order))
                   - defined)
     index = {x: i for i, x in enumerate(free + [x for x, _ in order])}
     steps = [(index[x], _compile_definition(x, p, index)) for x, p in order]
     checks = [(_compile(p, index), op) for p, op in rest]
 
-    def residuals(point: list[float]) -> list[float] | None:
+    def residuals(point: list[float], margin: float = MARGIN) -> list[float] | None:
         env = point + [0.0] * len(steps)
         try:
             for i, f in steps:
@@ -48,7 +51,7 @@ def solve(constraints, start: dict[str, Fraction]) -> dict[str, Fraction] | None
             out = []
             for f, op in checks:
                 v = f(env)
-                out.append(v if op == EQ else max(0.0, v) if op == LE else min(0.0, v))
+                out.append(v if op == EQ else max(0.0, v + margin) if op == LE else min(0.0, v - margin))
         except (ZeroDivisionError, OverflowError, ValueError):
             return None
         if any(math.isnan(v) or math.isinf(v) for v in out):
@@ -61,7 +64,7 @@ def solve(constraints, start: dict[str, Fraction]) -> dict[str, Fraction] | None
         return None
     damping = 1e-3
     for _ in range(ITERATIONS):
-        if max(map(abs, r), default=0.0) <= TOLERANCE:
+        if max(map(abs, residuals(x, 0.0) or [1.0]), default=0.0) <= TOLERANCE:
             break
         jacobian = []
         for j in range(len(x)):
@@ -82,14 +85,31 @@ def solve(constraints, start: dict[str, Fraction]) -> dict[str, Fraction] | None
                 break
             damping *= 8
         else:
-            return None
-    if max(map(abs, r), default=0.0) > TOLERANCE:
+            break
+    if max(map(abs, residuals(x, 0.0) or [1.0]), default=0.0) > TOLERANCE:
         return None
     env = x + [0.0] * len(steps)
     for i, f in steps:
         env[i] = f(env)
     names = free + [x for x, _ in order]
     return {name: Fraction(value) for name, value in zip(names, env)}
+
+
+def _equalities(constraints: list[tuple[Poly, str]]) -> list[tuple[Poly, str]]:
+    """Opposite inequalities (p >= 0 and p <= 0) merged into p = 0."""
+    def key(p: Poly, sign: int):
+        return frozenset((m, sign * c) for m, c in p.items())
+    ge = {key(p, 1 if op != LE else -1) for p, op in constraints if op != EQ}
+    out, seen = [], set()
+    for p, op in constraints:
+        k = key(p, 1 if op != LE else -1)
+        if op != EQ and key(p, -1 if op != LE else 1) in ge:
+            if k not in seen:
+                seen.update({k, key(p, -1 if op != LE else 1)})
+                out.append((p, EQ))
+        else:
+            out.append((p, op))
+    return out
 
 
 def _forward(constraints) -> list[tuple[str, Poly]] | None:

@@ -1,10 +1,12 @@
 """Z3's non-linear real arithmetic on the residual of a constraint system.
 
-Each residual constraint is asserted with its own indicator, so that an
+Each residual constraint is asserted with an indicator of its own, so that an
 unsatisfiable residual comes back with an unsat core: the union of the
 reasons of the constraints in it is what the nogood forbids. The solver is
 ``QF_NRA`` (nlsat), which, unlike Z3's default, decides these problems
-reliably and keeps assumptions for cores.
+reliably and keeps the indicators for cores. The constraints are parsed from
+SMT-LIB text: building large polynomials through Z3's Python objects costs
+more than solving them.
 """
 from __future__ import annotations
 
@@ -23,37 +25,39 @@ def solve(constraints: list[tuple[Poly, str, int, str | None]], timeout_ms: int)
     solver.set("timeout", max(1, timeout_ms))
     # nlsat's time depends on the order of the variables: times first, as
     # the steps follow each other, then the values that follow from them
-    names = {x: z3.Real(x) for x in sorted(set().union(*(P.variables(p) for p, *_ in constraints)),
-                                          key=pivot_order)}
-    trackers = {}
+    names = sorted(set().union(*(P.variables(p) for p, *_ in constraints)), key=pivot_order)
+    lines = [f"(declare-fun |{x}| () Real)" for x in names]
     every = 0
     for k, (p, op, reasons, _) in enumerate(constraints):
-        left = _term(p, names)
-        tracker = z3.Bool(f"c{k}")
-        trackers[tracker.get_id()] = reasons
         every |= reasons
-        solver.assert_and_track(left == 0 if op == EQ else left <= 0 if op == LE else left >= 0,
-                                tracker)
+        relation = "=" if op == EQ else "<=" if op == LE else ">="
+        lines.append(f"(assert ({relation} {_smt(p)} 0))")
+    for k, formula in enumerate(z3.parse_smt2_string("\n".join(lines))):
+        solver.assert_and_track(formula, z3.Bool(f"c{k}"))
     outcome = solver.check()
     if outcome == z3.sat:
         model = solver.model()
-        return "sat", {x: _fraction(model.eval(v, model_completion=True)) for x, v in names.items()}
+        wanted = set(names)
+        values = {d.name(): _fraction(model[d]) for d in model.decls() if d.name() in wanted}
+        return "sat", {x: values.get(x, Fraction(0)) for x in names}
     if outcome == z3.unsat:
         reasons = 0
-        for b in solver.unsat_core():
-            reasons |= trackers[b.get_id()]
+        for name in solver.unsat_core():
+            reasons |= constraints[int(str(name)[1:])][2]
         return "unsat", reasons
     return "unknown", every
 
 
-def _term(p: Poly, names: dict[str, z3.ArithRef]) -> z3.ArithRef:
-    parts = []
+def _smt(p: Poly) -> str:
+    terms = []
     for mono, c in p.items():
-        factors = [z3.RealVal(f"{c.numerator}/{c.denominator}")]
-        for x, n in mono:
-            factors.extend([names[x]] * n)
-        parts.append(factors[0] if len(factors) == 1 else z3.Product(factors))
-    return z3.Sum(parts) if parts else z3.RealVal(0)
+        n = str(c.numerator) if c >= 0 else f"(- {-c.numerator})"
+        factors = [n if c.denominator == 1 else f"(/ {n} {c.denominator})"]
+        factors += [f"|{x}|" for x, n in mono for _ in range(n)]
+        terms.append(factors[0] if len(factors) == 1 else f"(* {' '.join(factors)})")
+    if not terms:
+        return "0"
+    return terms[0] if len(terms) == 1 else f"(+ {' '.join(terms)})"
 
 
 def _fraction(v) -> Fraction:
