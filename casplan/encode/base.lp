@@ -221,6 +221,8 @@ val(N,J,V+C) :- occurs(H,t), change(H,N,C), val(N,t,V), J = t+1.
 % Variant heur (with clingo's domain heuristic): try first to start at step 0
 % the happenings that every plan needs and that are applicable initially.
 #heuristic occurs(H,t) : landmark(H), t = 0. [10,true]
+#heuristic occurs(start(D),t) : durative(D), eager. [1,true]
+#heuristic occurs(A,t) : action(A), eager. [1,true]
 
 % ------------------------------------------------------------------ symmetry
 % precedes(O1,O2): interchangeable objects; O2 is not used before O1 is.

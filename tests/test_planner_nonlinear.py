@@ -1,0 +1,133 @@
+"""Non-linear change: closed-form flows, the Z3 theory and its nogoods, the
+expansion at instants inside a step, discretised flows; end-to-end runs on
+small instances of the non-linear benchmark folders, every plan checked again
+by casplan's validator from its printed text."""
+import re
+
+import pytest
+
+from casplan.encode.facts import Options, encode
+from casplan.planner import PlannerOptions, plan
+from casplan.task import load_task
+from tests.corpus import BENCHMARKS
+from tests.test_planner_linear import assert_valid, solve
+
+DIP_DOMAIN = """(define (domain dip)
+(:requirements :fluents :durative-actions :time :negative-preconditions)
+(:predicates (running) (ok) (boosted) (done))
+(:functions (x) (c))
+(:durative-action wait :parameters () :duration (= ?duration 10)
+ :condition (at start (not (running)))
+ :effect (and (at start (running)) (at end (not (running))) (at end (done))))
+(:process drift :parameters () :precondition (running)
+ :effect (and (increase (c) (* #t 1)) (increase (x) (* #t (- (* 2 (c)) 10)))))
+(:event alarm :parameters () :precondition (and (running) (ok) (<= (x) 0))
+ :effect (not (ok)))
+(:action boost :parameters () :precondition (not (boosted))
+ :effect (and (boosted) (increase (x) 10))))
+"""
+DIP_PROBLEM = """(define (problem dip1) (:domain dip)
+(:init (ok) (= (x) 20) (= (c) 0))
+(:goal (and (done) (ok))))
+"""
+
+COAST_DOMAIN = """(define (domain coast)
+(:requirements :fluents :time)
+(:predicates (moving) (stopped))
+(:functions (d) (v))
+(:process coasting :parameters () :precondition (moving)
+ :effect (and (increase (d) (* #t (v))) (decrease (v) (* #t (* 0.1 (^ (v) 2))))))
+(:action stop :parameters () :precondition (and (moving) (>= (d) 10))
+ :effect (and (not (moving)) (stopped))))
+"""
+COAST_PROBLEM = """(define (problem coast1) (:domain coast)
+(:init (moving) (= (d) 0) (= (v) 5))
+(:goal (stopped)))
+"""
+
+
+def write(tmp_path, domain, problem):
+    (tmp_path / "domain.pddl").write_text(domain)
+    (tmp_path / "problem.pddl").write_text(problem)
+    return load_task(tmp_path / "domain.pddl", tmp_path / "problem.pddl")
+
+
+def nogoods(result) -> int:
+    return result.progress[-1].stats["z3 nogoods"]
+
+
+def test_closed_form_encoding_of_the_car():
+    """v' = a is linear once estim tracks a; d' = v is the exact polynomial
+    d0 + v0*t + a/2*t^2 for the theory: the plan needs no approximation."""
+    task, result = solve("car-linear", "p01")
+    encoding = encode(task, Options(variant="estim"))
+    assert "moving: (v)" in encoding.flows.kinds["linear in tracked fluents"]
+    [ctx] = encoding.flows.contexts.values()
+    assert str(ctx.fluent) == "(d)" and ctx.exact and len(ctx.poly) == 3
+    assert_valid(task, result)
+    assert result.flows == "exact"
+
+
+def test_theory_learns_nogoods_when_the_first_answer_is_infeasible():
+    """To clingo-lpx a refuel's cubic contribution is free, so the first
+    answers refuel too few tanks; each failed check comes back as a nogood."""
+    task, result = solve("generator-nonlinear", "p04")
+    assert_valid(task, result)
+    assert nogoods(result) > 0
+
+
+def test_expansion_where_an_event_condition_is_crossed_inside_a_step(tmp_path):
+    """x = 20 + t^2 - 10t is 20 at both ends of the 10-unit wait but dips below 0
+    in between: the alarm the validator sees at 2.76 becomes a checkpoint, and
+    the plan that survives boosts x first."""
+    task = write(tmp_path, DIP_DOMAIN, DIP_PROBLEM)
+    result = plan(task, PlannerOptions(time_limit=30))
+    assert_valid(task, result)
+    assert result.refinements["checkpoint"] >= 1
+    assert "boost" in {s.name for s in result.plan.steps}
+    assert any(p.outcome.startswith("rejected") for p in result.progress)
+
+
+def test_discretised_flow_where_the_rate_depends_on_its_own_fluent(tmp_path):
+    """Drag: v' = -0.1 v^2 has no polynomial closed form; the discretised
+    flow gives a plan the validator accepts (d reaches 10 at 2(e - 1))."""
+    task = write(tmp_path, COAST_DOMAIN, COAST_PROBLEM)
+    result = plan(task, PlannerOptions(time_limit=60))
+    assert_valid(task, result)
+    assert result.flows.startswith("approximate")
+    assert result.plan.steps[0].time >= 3.436
+
+
+@pytest.mark.parametrize("folder,problem", [
+    ("car-linear", "p10"), ("generator-nonlinear", "p01"), ("car-linear-enhsp", "p01"),
+    ("generator-torricelli", "p01"), ("generator-nonlinear-rate", "p01"),
+    ("generator-nonlinear-enhsp", "p07"), ("descent", "p01"),
+])
+def test_plans_are_valid(folder, problem):
+    assert_valid(*solve(folder, problem))
+
+
+def test_generator_events_with_ptime_initialised(tmp_path):
+    """generator-events as SMTPlan+ reads it (ptime starts at 0): the tank
+    empties at a cube root, an event at an irrational time."""
+    folder = BENCHMARKS / "generator-events"
+    text = (folder / "p02.pddl").read_text()
+    tanks = re.findall(r"\(= \(fuelInTank (\w+)\)", text)
+    text = text.replace("(:init", "(:init " + " ".join(f"(= (ptime {t}) 0)" for t in tanks), 1)
+    task = write(tmp_path, (folder / "domain.pddl").read_text(), text)
+    assert_valid(task, plan(task, PlannerOptions(time_limit=60)))
+
+
+@pytest.mark.parametrize("folder", ["generator-events", "car-linear-patty", "linear-race"])
+def test_folders_without_a_plan_under_val_semantics(folder):
+    """generator-events reads (ptime ?t), which its problems never initialise;
+    in car-linear-patty and linear-race, VAL's slack makes (< (a) 0) true at
+    a = 0, so the idle event fires when the engine starts and, its effect
+    keeping its condition true, would fire twice."""
+    task, result = solve(folder, "p01", max_steps=6)
+    assert result.status == "bound"
+
+
+@pytest.mark.slow
+def test_car_with_drag():
+    assert_valid(*solve("car-nonlinear", "p01"))
