@@ -83,7 +83,7 @@ def horizons(options: PlannerOptions) -> list[int]:
 def plan(task: Task, options: PlannerOptions = PlannerOptions(),
          on_progress: Callable[[Progress], None] | None = None) -> Result:
     """Search for a validated plan of ``task`` (UnsupportedError for tasks the
-    linear encoding cannot express)."""
+    encoding cannot express)."""
     from .validate import validate
     deadline = Deadline(options.time_limit)
     times: dict[str, float] = {}
@@ -155,7 +155,8 @@ def _solver(encoding: Encoding, options: PlannerOptions):
         from .solve.ezcsp import GenerateAndTest
         return GenerateAndTest(encoding)
     from .solve.lpx import IncrementalSolver
-    return IncrementalSolver(encoding, ["--heuristic=Domain"] if options.variant == "heur" else [])
+    domain = options.variant == "heur" or encoding.flows.nonlinear   # base.lp: heur, eager
+    return IncrementalSolver(encoding, ["--heuristic=Domain"] if domain else [])
 
 
 def extract(encoding: Encoding, answer) -> Plan:

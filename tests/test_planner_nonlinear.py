@@ -14,7 +14,7 @@ from tests.test_planner_linear import assert_valid, solve
 
 DIP_DOMAIN = """(define (domain dip)
 (:requirements :fluents :durative-actions :time :negative-preconditions)
-(:predicates (running) (ok) (boosted) (done))
+(:predicates (running) (ok) (ready) (boosted) (done))
 (:functions (x) (c))
 (:durative-action wait :parameters () :duration (= ?duration 10)
  :condition (at start (not (running)))
@@ -23,7 +23,8 @@ DIP_DOMAIN = """(define (domain dip)
  :effect (and (increase (c) (* #t 1)) (increase (x) (* #t (- (* 2 (c)) 10)))))
 (:event alarm :parameters () :precondition (and (running) (ok) (<= (x) 0))
  :effect (not (ok)))
-(:action boost :parameters () :precondition (not (boosted))
+(:action prepare :parameters () :precondition (and) :effect (ready))
+(:action boost :parameters () :precondition (and (ready) (not (boosted)))
  :effect (and (boosted) (increase (x) 10))))
 """
 DIP_PROBLEM = """(define (problem dip1) (:domain dip)
@@ -68,18 +69,24 @@ def test_closed_form_encoding_of_the_car():
     assert result.flows == "exact"
 
 
-def test_theory_learns_nogoods_when_the_first_answer_is_infeasible():
-    """To clingo-lpx a refuel's cubic contribution is free, so the first
-    answers refuel too few tanks; each failed check comes back as a nogood."""
-    task, result = solve("generator-nonlinear", "p04")
+def test_theory_learns_nogoods_when_the_first_answer_is_infeasible(tmp_path):
+    """To clingo-lpx a refuel's cubic contribution is free, so the first answer
+    refuels all four tanks at once, and with a capacity of 1000 the fuel then
+    overflows (890 + 4 * 100/3 - 10): each failed check comes back as a
+    nogood until the refuels are spread out."""
+    folder = BENCHMARKS / "generator-nonlinear"
+    text = (folder / "p04.pddl").read_text().replace("(= (capacity gen)  1600)", "(= (capacity gen) 1000)")
+    assert "(capacity gen) 1000" in text
+    task = write(tmp_path, (folder / "domain.pddl").read_text(), text)
+    result = plan(task, PlannerOptions(time_limit=60))
     assert_valid(task, result)
     assert nogoods(result) > 0
 
 
 def test_expansion_where_an_event_condition_is_crossed_inside_a_step(tmp_path):
     """x = 20 + t^2 - 10t is 20 at both ends of the 10-unit wait but dips below 0
-    in between: the alarm the validator sees at 2.76 becomes a checkpoint, and
-    the plan that survives boosts x first."""
+    in between: the alarm the validator sees at 2.76 becomes a checkpoint. With
+    two steps nothing else fits; with three, x is boosted first."""
     task = write(tmp_path, DIP_DOMAIN, DIP_PROBLEM)
     result = plan(task, PlannerOptions(time_limit=30))
     assert_valid(task, result)

@@ -221,6 +221,12 @@ val(N,J,V+C) :- occurs(H,t), change(H,N,C), val(N,t,V), J = t+1.
 % Variant heur (with clingo's domain heuristic): try first to start at step 0
 % the happenings that every plan needs and that are applicable initially.
 #heuristic occurs(H,t) : landmark(H), t = 0. [10,true]
+
+% ------------------------------------------------------------------ eager
+% With non-linear change (fact eager; clingo's domain heuristic), happenings
+% are tried first: the non-linear theory checks total assignments only, and an
+% answer that leaves out a needed happening (a refuel too few) costs a whole
+% check, while one with a happening it does not need is mostly still feasible.
 #heuristic occurs(start(D),t) : durative(D), eager. [1,true]
 #heuristic occurs(A,t) : action(A), eager. [1,true]
 

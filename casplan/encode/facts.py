@@ -59,7 +59,7 @@ class Encoding:
 
 def encode(task: Task, options: Options = Options()) -> Encoding:
     """The facts describing ``task`` (UnsupportedError, located at the domain
-    file, for what the linear encoding cannot express)."""
+    file, for what the encoding cannot express)."""
     try:
         return _FactWriter(task, options).run()
     except UnsupportedError as error:
@@ -142,6 +142,8 @@ class _FactWriter:
         out.append("% continuous change: contributions of sources to fluents")
         flows = encode_flows(self.sources, task.fluent_class, self.tracked, fluent)
         out.extend(flows.lines)
+        if flows.nonlinear:
+            out.append("eager.")
 
         out.append("% events")
         for e in task.events:

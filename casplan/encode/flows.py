@@ -29,7 +29,7 @@ from math import lcm
 
 from ..errors import UnsupportedError
 from ..task.dynamics import Poly, closed_form, integral, total_rates
-from ..task.expr import Expr, Fluent, Num, Op, fluents_of, linear_form, uses_duration
+from ..task.expr import Expr, Fluent, Num, Op, degree, fluents_of, linear_form, uses_duration
 from ..task.model import Rate
 from .names import rational
 
@@ -61,7 +61,7 @@ class FlowModel:
     terms: dict[Fluent, str] = field(default_factory=dict)     # fluent -> ASP term
     sources: dict[str, dict[Fluent, Expr]] = field(default_factory=dict)  # term -> its rates
     lines: list[str] = field(default_factory=list)
-    kinds: dict[str, list[str]] = field(default_factory=dict)  # kind -> 'source: fluent'
+    kinds: dict[str, list[str]] = field(default_factory=dict)  # kind of contribution -> which
 
     @property
     def nonlinear(self) -> bool:
@@ -70,9 +70,6 @@ class FlowModel:
     @property
     def approximate(self) -> bool:
         return any(not c.exact for c in self.contexts.values())
-
-    def summary(self) -> dict[str, int]:
-        return {kind: len(items) for kind, items in self.kinds.items()}
 
 
 def encode_flows(sources: dict[str, tuple[Rate, ...]], fluent_class: dict[Fluent, str],
@@ -163,6 +160,21 @@ def _factor(expr: Expr) -> tuple[Fraction, Expr]:
     return Fraction(1), expr
 
 
+def _unapproximable(expr: Expr) -> str | None:
+    """An operator of ``expr`` that a discretised flow cannot state as a
+    polynomial constraint (casplan/solve/approximate.py: + - * /, integer
+    powers and square roots can), or None."""
+    if not isinstance(expr, Op):
+        return None
+    if expr.op == "^":
+        k = expr.args[1]
+        if not (isinstance(k, Num) and k.value.denominator == 1 and k.value >= 0):
+            return "a power that is not a natural number"
+    elif expr.op not in ("+", "-", "neg", "*", "/", "sqrt"):
+        return expr.op
+    return next(filter(None, map(_unapproximable, expr.args)), None)
+
+
 def _contexts(model: FlowModel, term: str, fluent: Fluent, rate: Expr,
               rates: dict[str, dict[Fluent, Expr]], drivers: dict[Fluent, set[str]],
               continuous: set[Fluent]) -> list[Context]:
@@ -190,6 +202,15 @@ def _contexts(model: FlowModel, term: str, fluent: Fluent, rate: Expr,
                                  if f in closure)
             flows = closed_form(system)
             poly = integral(rate, flows) if flows is not None else None
+            if poly is not None and any(degree(c) is None for c in poly):
+                poly = None          # e.g. a division by a discrete fluent: not for Z3
+            if poly is None:
+                for e in (rate, *system.values()):
+                    bad = _unapproximable(e)
+                    if bad:
+                        raise UnsupportedError(f"the rate {rate} of ({term}) on {fluent} has no "
+                                               f"closed form and uses {bad}, which the "
+                                               "discretised flows cannot express as polynomials")
             found.append(Context(len(model.contexts) + len(found), term, fluent, rate,
                                  present, tuple(s for s in others if s not in present),
                                  system, poly))

@@ -32,6 +32,7 @@ from .system import EQ, GE, LE
 SUBSTEPS = 8
 LENGTH = Fraction(2)         # of a sub-step, at most
 MAX_SUBSTEPS = 128
+MARGIN = 1e-3                # relative: how far inside its bounds a discretised plan aims
 
 
 class Approximation:
@@ -42,6 +43,7 @@ class Approximation:
         self.terms = flows.terms
         self.substeps = SUBSTEPS
         self.length = LENGTH
+        self.margin = MARGIN
         self.names: dict[tuple, int] = {}
 
     def refine(self) -> bool:
@@ -87,13 +89,7 @@ class Approximation:
         flows = closed_form(ctx.rates)
         if flows is not None:
             def state(t: Poly) -> dict[Fluent, Poly]:
-                values = dict(start)
-                for f, poly in flows.items():
-                    value: Poly = {}
-                    for coeff in reversed(poly):
-                        value = P.add(P.mul(value, t), P.of_expr(coeff, start))
-                    values[f] = value
-                return values
+                return {**start, **{f: P.of_flow(flow, t, start) for f, flow in flows.items()}}
             for j in range(m):
                 for k, weight in ((2 * j, 1), (2 * j + 1, 4), (2 * j + 2, 1)):
                     total = P.add(total, P.scale(rate(state(P.scale(h, Fraction(k, 2)))),

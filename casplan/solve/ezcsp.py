@@ -83,7 +83,7 @@ class GenerateAndTest(IncrementalSolver):
                 if model is None or self.tested >= self.MAX_ANSWER_SETS:
                     return "unsat", None, time.perf_counter() - started
                 self.tested += 1
-                values = _solve_system([c.text(model.is_true) for c in constraints
+                values = solve_linear_system([c.text(model.is_true) for c in constraints
                                         if model.is_true(c.literal)])
                 if values is not None:
                     return "sat", Answer(model.symbols(shown=True), values), time.perf_counter() - started
@@ -93,7 +93,7 @@ class GenerateAndTest(IncrementalSolver):
         return {**super().statistics(), "answer sets tested": self.tested}
 
 
-def _solve_system(constraints: list[str]) -> dict[str, Fraction] | None:
+def solve_linear_system(constraints: list[str]) -> dict[str, Fraction] | None:
     """A solution of a linear system (clingo-lpx on the constraints alone)."""
     theory = ClingoLPXTheory()
     control = clingo.Control(["--warn=none"])

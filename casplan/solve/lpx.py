@@ -45,9 +45,10 @@ class IncrementalSolver:
         self.theory.register(self.control)
         self.nonlinear = self.approximation = None
         if encoding.flows.nonlinear:
-            from .approximate import Approximation
             from .nonlinear import NonlinearTheory
-            self.approximation = Approximation(encoding.flows)
+            if encoding.flows.approximate:
+                from .approximate import Approximation
+                self.approximation = Approximation(encoding.flows)
             self.nonlinear = NonlinearTheory(encoding.flows, self.approximation)
             self.control.register_propagator(self.nonlinear)
         started = time.perf_counter()

@@ -8,8 +8,9 @@ constraints that hold (clingo-lpx's ``&sum`` atoms, their conditional elements
 resolved) and the polynomial ones form a system, reduced exactly
 (casplan/solve/system.py); what remains goes to Z3's non-linear real
 arithmetic, each constraint tracked by an indicator (a residual that is linear
-goes to clingo-lpx instead, so that Z3 is only loaded when needed). When the
-system is unsatisfiable, the constraints that conflict (a constant comparison
+goes to clingo-lpx instead, so that Z3 is only loaded when needed; one with
+discretised flows goes to a numerical solver, casplan/solve/numeric.py). When
+the system is unsatisfiable, the constraints that conflict (a constant comparison
 that fails, or Z3's unsat core) name the ASP literals that switched them on,
 and those become a nogood: the search learns instead of proposing the same
 combination again. When it is satisfiable, its solution gives the times and
@@ -29,7 +30,6 @@ from .polynomial import Poly
 from .system import EQ, Residual, System
 
 CHECK_TIMEOUT_MS = 20_000
-APPROXIMATE_TIMEOUT_MS = 200     # Z3 on a discretised residual the numeric solver failed on
 
 
 @dataclass
@@ -53,7 +53,8 @@ class NonlinearTheory:
         self.cache: dict = {}
         self.values: dict[str, Fraction] | None = None  # the solution of the last accepted check
         self.deadline: float | None = None      # perf_counter time at which to give up
-        self.stats = {"checks": 0, "nogoods": 0, "z3 calls": 0, "unknown": 0, "time": 0.0}
+        self.stats = {"checks": 0, "nogoods": 0, "z3 calls": 0, "unknown": 0,
+                      "numeric failures": 0, "time": 0.0}
         self._seen: set[int] = set()
         self._known: set[clingo.Symbol] = set()
 
@@ -97,7 +98,7 @@ class NonlinearTheory:
             if not self.flows.contexts[sym.arguments[0].number].exact:
                 approximate |= 1 << len(reasons)
             reasons.append([lit])
-        conflict = self._solve(system.reduce(), bool(approximate))
+        conflict, proven = self._solve(system.reduce(), bool(approximate))
         self.stats["time"] += time.perf_counter() - started
         if conflict is None:
             return
@@ -105,43 +106,53 @@ class NonlinearTheory:
         self.stats["nogoods"] += 1
         nogood = sorted({-lit for i in range(conflict.bit_length()) if conflict >> i & 1
                          for lit in reasons[i]})
-        # a conflict that involves a discretised flow holds at this resolution
-        # only, or was not proven at all: it is forgotten after this search
-        if control.add_clause(nogood, tag=bool(conflict & approximate)):
+        # a conflict that was not proven, or involves a discretised flow (so it
+        # holds at this resolution only), is forgotten after this search
+        if control.add_clause(nogood, tag=not proven or bool(conflict & approximate)):
             control.propagate()
 
     # ------------------------------------------------------------ solving
 
-    def _solve(self, residual: Residual, approximate: bool) -> int | None:
-        """Solve a reduced system: None and ``self.values`` set, or the reasons
-        of a conflict."""
+    def _solve(self, residual: Residual, approximate: bool) -> tuple[int | None, bool]:
+        """Solve a reduced system: (None, True) with ``self.values`` set, or the
+        reasons of a conflict and whether it was proven."""
         if residual.conflict is not None:
-            return residual.conflict
+            return residual.conflict, True
         if residual.linear:
             free = _solve_linear(residual.constraints)
             if free is not None:
                 self.values = residual.values(free)
-                return None
-        timeout = CHECK_TIMEOUT_MS
+                return None, True
+        # a numerical solution is enough: the plan is validated anyway, and it
+        # spares loading Z3 where the search never needs a proof from it
+        from .numeric import solve as numeric
+        start = _solve_linear([c for c in residual.constraints if P.degree(c[0]) <= 1]) or {}
+        margin = self.approximation.margin if approximate else 1e-6
+        found = numeric(residual.constraints, start, margin)
+        if found is not None:
+            self.values = residual.values(found)
+            return None, True
         if approximate:
-            from .numeric import solve as numeric
-            start = _solve_linear([c for c in residual.constraints if P.degree(c[0]) <= 1]) or {}
-            found = numeric(residual.constraints, start)
-            if found is not None:
-                self.values = residual.values(found)
-                return None
-            timeout = APPROXIMATE_TIMEOUT_MS
+            # Z3 rarely decides these within a second, and nlsat can then run on
+            # for long after its timeout; what it would prove holds only at this
+            # resolution anyway: a failure skips the assignment for this search
+            self.stats["numeric failures"] += 1
+            every = 0
+            for _, _, reasons, _ in residual.constraints:
+                every |= reasons
+            return every, False
         self.stats["z3 calls"] += 1
         from .z3check import solve
+        timeout = CHECK_TIMEOUT_MS
         if self.deadline is not None:
             timeout = min(timeout, int(1000 * (self.deadline - time.perf_counter())))
         outcome, found = solve(residual.constraints, timeout)
         if outcome == "sat":
             self.values = residual.values(found)
-            return None
+            return None, True
         if outcome == "unknown":                 # give up on this assignment
             self.stats["unknown"] += 1
-        return found
+        return found, outcome == "unsat"
 
     # ------------------------------------------------------------ constraints
 
@@ -174,10 +185,8 @@ class NonlinearTheory:
                            fraction)
         start = {f: P.variable(f"v_initial({t},{step})") for f, t in self.flows.terms.items()}
         if ctx.exact:
-            value: Poly = {}
-            for coeff in reversed(ctx.poly):
-                value = P.add(P.mul(value, duration), P.of_expr(coeff, start))
-            found = [(P.add(P.variable(target), value, Fraction(-1)), EQ, None)]
+            found = [(P.add(P.variable(target), P.of_flow(ctx.poly, duration, start), Fraction(-1)),
+                      EQ, None)]
         else:
             found = self.approximation(ctx, target, duration, start, str(at))
         self.cache[key] = found
@@ -189,13 +198,13 @@ class NonlinearTheory:
 
 def _solve_linear(constraints) -> dict[str, Fraction] | None:
     """A solution of a linear residual (clingo-lpx on it alone), or None."""
-    from .ezcsp import _solve_system
+    from .ezcsp import solve_linear_system
     lines = []
     for p, op, *_ in constraints:
         terms = [f"{c.numerator}/{c.denominator}*{m[0][0]}" for m, c in p.items() if m]
         k = -p.get(P.ONE, Fraction(0))
         lines.append(f"&sum{{ {'; '.join(terms)} }} {op} {k.numerator}/{k.denominator}.")
-    return _solve_system(lines)
+    return solve_linear_system(lines)
 
 
 def _number(term: clingo.TheoryTerm) -> Fraction:

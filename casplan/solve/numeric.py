@@ -10,9 +10,11 @@ auxiliary quotients, contributions) are computed forward from the others
 Gauss-Newton method (Levenberg-Marquardt, with a finite-difference Jacobian)
 moves those free variables until every other constraint holds to within
 1e-9 (far below the validator's slack of 1e-4). Inequalities are aimed at
-with a small margin (one-sided residuals that are just met have no gradient,
-and the method stalls between them), a pair of opposite inequalities counts
-as an equality. It starts from a solution of the linear constraints. When it fails, nothing is proven: the caller only
+with a margin relative to their bound: one-sided residuals that are just met
+have no gradient, so the method stalls between them; and a discretised flow
+that ends on a bound has no room left for its error (the caller passes a
+larger margin then). A pair of opposite inequalities counts as an equality.
+It starts from a solution of the linear constraints. When it fails, nothing is proven: the caller only
 skips the assignment for the current search.
 """
 from __future__ import annotations
@@ -25,13 +27,13 @@ from .polynomial import Poly
 from .system import EQ, LE
 
 TOLERANCE = 1e-9
-MARGIN = 1e-6
 ITERATIONS = 60
 
 
-def solve(constraints, start: dict[str, Fraction]) -> dict[str, Fraction] | None:
+def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict[str, Fraction] | None:
     """Values of every variable of ``constraints`` (as from a Residual) that
-    satisfy them, or None."""
+    satisfy them, or None; inequalities are aimed at ``margin`` times their
+    bound (at least ``margin``) inside."""
     order = _forward(constraints)
     if order is None:
         return None
@@ -41,17 +43,19 @@ def solve(constraints, start: dict[str, Fraction]) -> dict[str, Fraction] | None
                   - defined)
     index = {x: i for i, x in enumerate(free + [x for x, _ in order])}
     steps = [(index[x], _compile_definition(x, p, index)) for x, p in order]
-    checks = [(_compile(p, index), op) for p, op in rest]
+    checks = [(_compile(p, index), op, margin * max(1.0, abs(float(p.get(P.ONE, 0)))))
+              for p, op in rest]
 
-    def residuals(point: list[float], margin: float = MARGIN) -> list[float] | None:
+    def residuals(point: list[float], aim: bool = True) -> list[float] | None:
         env = point + [0.0] * len(steps)
         try:
             for i, f in steps:
                 env[i] = f(env)
             out = []
-            for f, op in checks:
+            for f, op, inside in checks:
                 v = f(env)
-                out.append(v if op == EQ else max(0.0, v + margin) if op == LE else min(0.0, v - margin))
+                inside = inside if aim else 0.0
+                out.append(v if op == EQ else max(0.0, v + inside) if op == LE else min(0.0, v - inside))
         except (ZeroDivisionError, OverflowError, ValueError):
             return None
         if any(math.isnan(v) or math.isinf(v) for v in out):
@@ -64,7 +68,7 @@ def solve(constraints, start: dict[str, Fraction]) -> dict[str, Fraction] | None
         return None
     damping = 1e-3
     for _ in range(ITERATIONS):
-        if max(map(abs, residuals(x, 0.0) or [1.0]), default=0.0) <= TOLERANCE:
+        if max(map(abs, residuals(x, aim=False) or [1.0]), default=0.0) <= TOLERANCE:
             break
         jacobian = []
         for j in range(len(x)):
@@ -86,7 +90,7 @@ def solve(constraints, start: dict[str, Fraction]) -> dict[str, Fraction] | None
             damping *= 8
         else:
             break
-    if max(map(abs, residuals(x, 0.0) or [1.0]), default=0.0) > TOLERANCE:
+    if max(map(abs, residuals(x, aim=False) or [1.0]), default=0.0) > TOLERANCE:
         return None
     env = x + [0.0] * len(steps)
     for i, f in steps:

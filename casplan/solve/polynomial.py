@@ -164,3 +164,12 @@ def of_expr(e: Expr, values: Mapping[Fluent, Poly],
     if auxiliary is None:
         raise ValueError(f"not a polynomial: {e}")
     return auxiliary(e.op, args)
+
+
+def of_flow(flow, t: Poly, values: Mapping[Fluent, Poly]) -> Poly:
+    """A closed-form flow (``casplan.task.dynamics``: coefficients of t**0, t**1,
+    ... over the start values) at the time ``t``."""
+    out: Poly = {}
+    for coeff in reversed(flow):
+        out = add(mul(out, t), of_expr(coeff, values))
+    return out

@@ -65,3 +65,4 @@ def _fraction(v) -> Fraction:
     if z3.is_algebraic_value(v):
         v = v.approx(15)
     return Fraction(v.numerator_as_long(), v.denominator_as_long())
+
