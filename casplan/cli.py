@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from .errors import CasplanError
@@ -15,15 +16,29 @@ from .errors import CasplanError
 COMMANDS = ("plan", "validate", "check", "encode", "bench")
 
 
+class _HelpFormatter(argparse.HelpFormatter):
+    """argparse's formatter, told the terminal's width: argparse would import
+    shutil (and with it bz2, lzma, fnmatch) to ask, on every run."""
+
+    def __init__(self, prog: str) -> None:
+        try:
+            width = int(os.environ.get("COLUMNS", "")) or os.get_terminal_size(sys.stdout.fileno()).columns
+        except (ValueError, OSError):
+            width = 80
+        super().__init__(prog, width=max(width - 2, 11))
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The parser for all sub-commands, or for ``only`` one of them: every plan is
     a fresh process, so the modules of the other commands are not even imported."""
     parser = argparse.ArgumentParser(
-        prog="casplan", description="PDDL+ planning via Constraint Answer Set Programming")
+        prog="casplan", description="PDDL+ planning via Constraint Answer Set Programming",
+        formatter_class=_HelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name in (only,) if only else COMMANDS:
         module = importlib.import_module(f"casplan.commands.{name}")
-        command = sub.add_parser(name, help=module.HELP, description=module.__doc__)
+        command = sub.add_parser(name, help=module.HELP, description=module.__doc__,
+                                 formatter_class=_HelpFormatter)
         module.configure(command)
         command.set_defaults(run=module.run)
     return parser

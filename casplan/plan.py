@@ -6,11 +6,12 @@ rounded twice; the standard text format prints three decimals by default.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from fractions import Fraction
 
+from .record import record
 
-@dataclass(frozen=True)
+
+@record(frozen=True)
 class PlanStep:
     time: Fraction
     name: str                      # 'refuel gen tank1': schema and arguments, lower case
@@ -24,7 +25,7 @@ class PlanStep:
         return text
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Plan:
     steps: tuple[PlanStep, ...]
 

@@ -13,7 +13,6 @@ expansion.py). No plan at a horizon means the next one is tried.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Callable
 
@@ -21,13 +20,14 @@ from .encode.expansion import forbid, refinement
 from .encode.facts import Encoding, Options, encode
 from .errors import UnsupportedError
 from .plan import Plan, PlanStep
+from .record import field, record
 from .task.model import DurativeAction, Task
 
 MAX_EXPANSIONS = 20
 DEFAULT_VARIANT = "estim"      # same as basic where no fluent is tracked; see bench/RESULTS.md
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class PlannerOptions:
     variant: str = DEFAULT_VARIANT
     solver: str = "lpx"              # 'lpx' (CASP) or 'ezcsp' (generate and test)
@@ -39,7 +39,7 @@ class PlannerOptions:
     symmetry: bool = True
 
 
-@dataclass
+@record
 class Progress:
     """What one solve call did (one line on stderr)."""
     steps: int
@@ -49,7 +49,7 @@ class Progress:
     stats: dict = field(default_factory=dict)
 
 
-@dataclass
+@record
 class Result:
     plan: Plan | None
     status: str                      # 'plan', 'bound', 'timeout'

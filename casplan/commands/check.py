@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import asdict
 
 HELP = "read and ground DOMAIN and PROBLEM and summarise the task"
 
@@ -17,13 +16,14 @@ def configure(parser) -> None:
 
 def run(args) -> int:
     from ..task import load_task
+    from ..record import as_dict
     from ..task.analysis import summarize
     started = time.perf_counter()
     task = load_task(args.domain, args.problem)
     summary = summarize(task)
     seconds = time.perf_counter() - started
     if args.json:
-        data = {"domain": task.domain_name, "problem": task.problem_name, **asdict(summary),
+        data = {"domain": task.domain_name, "problem": task.problem_name, **as_dict(summary),
                 "seconds": round(seconds, 4)}
         print(json.dumps(data, indent=2))
         return 0

@@ -7,10 +7,9 @@ stderr. Exit status: 0 plan found, 1 no plan within the bound or the time
 limit, 2 bad or unsupported input."""
 from __future__ import annotations
 
-import json
+import os
 import sys
 import time
-from pathlib import Path
 
 HELP = "find a validated plan for DOMAIN and PROBLEM"
 
@@ -46,9 +45,8 @@ def run(args) -> int:
     from ..errors import CasplanError
     from ..planner import DEFAULT_VARIANT, PlannerOptions, plan
     from ..task import load_task
-    output = Path(args.output) if args.output else None
-    if output is not None and output.resolve() in {Path(args.domain).resolve(),
-                                                   Path(args.problem).resolve()}:
+    if args.output and os.path.realpath(args.output) in {os.path.realpath(args.domain),
+                                                          os.path.realpath(args.problem)}:
         raise CasplanError("refusing to overwrite an input file with the plan", args.output)
     started = time.perf_counter()
     task = load_task(args.domain, args.problem)
@@ -75,9 +73,11 @@ def run(args) -> int:
               file=sys.stderr)
         for line in _flow_report(result):
             print("casplan: " + line, file=sys.stderr)
-    if output is not None and text is not None:
-        output.write_text(text)
+    if args.output and text is not None:
+        with open(args.output, "w", encoding="utf-8") as file:
+            file.write(text)
     if args.json:
+        import json
         print(json.dumps(_as_json(result, text, loaded, total), indent=2))
     elif text is not None:
         sys.stdout.write(text)

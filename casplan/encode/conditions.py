@@ -15,11 +15,11 @@ form of ``left - right``). Two readings are needed:
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from fractions import Fraction
 from itertools import product
 
 from ..errors import UnsupportedError
+from ..record import record
 from ..task.expr import (And, Atom, Compare, Condition, Fluent, Not, Or, linear_form,
                          push_negation)
 from .names import Names, rational
@@ -30,7 +30,7 @@ MAX_DISJUNCTS = 64
 Literal = tuple[Atom, bool] | Compare
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Linear:
     """``sum(coeffs[x] * x) op bound`` with op in le, ge, eq."""
     coeffs: tuple[tuple[Fluent, Fraction], ...]
@@ -38,7 +38,7 @@ class Linear:
     bound: Fraction
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Switch:
     """One half-space of a process or event condition: holds (as written at the
     start of a step, closed at its end) or is false (likewise, and without the

@@ -19,16 +19,16 @@ so that the search moves on.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from fractions import Fraction
 
 from .facts import Encoding
 from .names import rational
+from ..record import field, record
 
 EDGE = Fraction(1, 1000)    # fractions this close to a step's ends are its ends
 
 
-@dataclass
+@record
 class Refinement:
     kind: str                                   # 'checkpoint', 'discretise' or 'forbid'
     text: str = ""

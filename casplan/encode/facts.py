@@ -6,11 +6,11 @@ read off an answer set.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import os
 from fractions import Fraction
-from pathlib import Path
 
 from ..errors import UnsupportedError
+from ..record import field, record
 from ..task.expr import Fluent, linear_form, uses_duration
 from ..task.model import DurativeAction, Effect, Task
 from .conditions import ConditionFacts, Linear
@@ -20,11 +20,17 @@ from .names import Names, rational
 from .symmetry import interchangeable
 from .variants import landmarks, tracked_fluents
 
-BASE = Path(__file__).with_name("base.lp")
+BASE = os.path.join(os.path.dirname(__file__), "base.lp")
+
+
+def base_program() -> str:
+    """The domain-independent part of the encoding (base.lp)."""
+    with open(BASE, encoding="utf-8") as file:
+        return file.read()
 VARIANTS = ("basic", "heur", "estim")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Options:
     """How to encode. ``separation``: least time between two steps with planned
     happenings (VAL's tolerance); ``slack``: the validator's comparison slack;
@@ -37,7 +43,7 @@ class Options:
     idle_tail: bool = False      # plans may end before the last step
 
 
-@dataclass
+@record
 class Encoding:
     """The facts of one task, the operators behind the happening terms, and the
     condition numbering (refinements add conditions later)."""
@@ -54,7 +60,7 @@ class Encoding:
 
     def program(self) -> str:
         """base.lp and the facts: the whole multi-shot program."""
-        return BASE.read_text() + "\n#program base.\n" + self.facts
+        return base_program() + "\n#program base.\n" + self.facts
 
 
 def encode(task: Task, options: Options = Options()) -> Encoding:

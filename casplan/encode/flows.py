@@ -22,12 +22,12 @@ is the integral of its rate along the flows of that step. By kind of rate:
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from fractions import Fraction
 from itertools import combinations
 from math import lcm
 
 from ..errors import UnsupportedError
+from ..record import field, record
 from ..task.dynamics import Poly, closed_form, integral, total_rates
 from ..task.expr import Expr, Fluent, Num, Op, degree, fluents_of, linear_form, uses_duration
 from ..task.model import Rate
@@ -36,7 +36,7 @@ from .names import rational
 MAX_CONTEXT_SOURCES = 6      # other sources a contribution may depend on (2^6 contexts)
 
 
-@dataclass(frozen=True, eq=False)
+@record(frozen=True, eq=False)
 class Context:
     """Source ``source``'s contribution to ``fluent`` while the sources
     ``present`` are active and ``absent`` are not."""
@@ -54,7 +54,7 @@ class Context:
         return self.poly is not None
 
 
-@dataclass
+@record
 class FlowModel:
     """The contexts of the task's non-linear contributions, for the theory."""
     contexts: dict[int, Context] = field(default_factory=dict)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import re
 
-from .facts import BASE, Encoding
+from .facts import Encoding, base_program
 
 _PART = re.compile(r"^#program\s+(\w+)(?:\(([\w,\s]*)\))?\.\s*$", re.M)
 
@@ -33,7 +33,7 @@ def _instantiate(body: str, param: str, value: int) -> str:
 
 def single_shot(encoding: Encoding, steps: int) -> str:
     """base.lp and the task's facts for exactly ``steps`` steps (goal after the last)."""
-    base = BASE.read_text()
+    base = base_program()
     header, first = base.split("#program base.", 1)
     out = [header.rstrip() + f"\n%\n% Instantiated for {steps} steps: the goal is checked after step {steps - 1}.\n",
            "#program base." + parts("#program base." + first)[0][2]]

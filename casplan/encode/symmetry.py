@@ -9,11 +9,11 @@ encoding may require it (see ``precedes`` in base.lp) without losing plans.
 """
 from __future__ import annotations
 
-import dataclasses
 import re
 from collections import defaultdict
 from functools import lru_cache
 
+from ..record import fields, is_record, replace
 from ..task.expr import Atom, Fluent
 from ..task.model import Task
 
@@ -58,18 +58,18 @@ def _rename(x, swap: dict[str, str]):
     operator names and arguments)."""
     if isinstance(x, (Atom, Fluent)):
         return type(x)(x.name, tuple(swap.get(o, o) for o in x.args))
-    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+    if is_record(x):
         changes = {}
-        for f in dataclasses.fields(x):
-            value = getattr(x, f.name)
-            if f.name == "args" and isinstance(value, tuple) and all(isinstance(v, str) for v in value):
-                changes[f.name] = tuple(swap.get(o, o) for o in value)
-            elif f.name == "name" and hasattr(x, "schema"):
+        for name in fields(x):
+            value = getattr(x, name)
+            if name == "args" and isinstance(value, tuple) and all(isinstance(v, str) for v in value):
+                changes[name] = tuple(swap.get(o, o) for o in value)
+            elif name == "name" and hasattr(x, "schema"):
                 schema, *args = value.split()
-                changes[f.name] = " ".join([schema] + [swap.get(o, o) for o in args])
-            elif f.name not in ("schema", "name") and f.init:
-                changes[f.name] = _rename(value, swap)
-        return dataclasses.replace(x, **changes)
+                changes[name] = " ".join([schema] + [swap.get(o, o) for o in args])
+            elif name not in ("schema", "name"):
+                changes[name] = _rename(value, swap)
+        return replace(x, **changes)
     if isinstance(x, tuple):
         return tuple(_rename(v, swap) for v in x)
     return x
@@ -85,11 +85,11 @@ class _Mentions:
     def _walk(self, x) -> frozenset[str]:
         if isinstance(x, (Atom, Fluent)):
             return frozenset(x.args)
-        if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        if is_record(x):
             out = frozenset(getattr(x, "args", ())) if hasattr(x, "schema") else frozenset()
-            for f in dataclasses.fields(x):
-                if f.name not in ("name", "schema", "args"):
-                    out |= self._walk(getattr(x, f.name))
+            for name in fields(x):
+                if name not in ("name", "schema", "args"):
+                    out |= self._walk(getattr(x, name))
             return out
         if isinstance(x, tuple):
             return frozenset().union(*(self._walk(v) for v in x))

@@ -6,14 +6,14 @@ Positions are kept where a later stage may still have to report an error.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Union
 
+from ..record import field, record
 from ..task.expr import Atom, Condition, Expr, Fluent
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Position:
     file: str
     line: int
@@ -26,17 +26,17 @@ class Position:
 # --------------------------------------------------------------------------
 # effects
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class AddEffect:
     atom: Atom
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class DeleteEffect:
     atom: Atom
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class NumericEffect:
     """``(assign|increase|decrease|scale-up|scale-down fluent value)``."""
     op: str
@@ -44,21 +44,21 @@ class NumericEffect:
     value: Expr
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ContinuousEffect:
     """``(increase f (* #t rate))``: d f / dt gets ``rate`` (already negated for decrease)."""
     fluent: Fluent
     rate: Expr
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ConditionalEffect:
     """``(when condition effects)``."""
     condition: Condition
     effects: tuple["Effect", ...]
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class UniversalEffect:
     """``(forall (?x - t) effects)``."""
     params: tuple[tuple[str, str], ...]
@@ -75,7 +75,7 @@ Effect = Union[AddEffect, DeleteEffect, NumericEffect, ContinuousEffect,
 Parameters = tuple[tuple[str, str], ...]   # ((?var, type), ...)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ActionSchema:
     """An instantaneous action, a process or an event (``kind`` says which)."""
     kind: str                      # 'action' | 'process' | 'event'
@@ -86,14 +86,14 @@ class ActionSchema:
     position: Position
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class DurationConstraint:
     """``(op ?duration value)`` with op in ``= <= >= < >``."""
     op: str
     value: Expr
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class DurativeActionSchema:
     name: str
     params: Parameters
@@ -107,7 +107,7 @@ class DurativeActionSchema:
     position: Position
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ConstraintSchema:
     """ENHSP-style ``(:constraint name :parameters (...) :condition c)``: a global invariant."""
     name: str
@@ -116,7 +116,7 @@ class ConstraintSchema:
     position: Position
 
 
-@dataclass
+@record
 class Domain:
     name: str
     file: str
@@ -141,20 +141,20 @@ class Domain:
 # --------------------------------------------------------------------------
 # problem
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class TimedLiteral:
     """``(at time literal)`` in ``:init``: an atom made true/false or a value assigned."""
     time: Fraction
     effect: Union[AddEffect, DeleteEffect, NumericEffect]
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Metric:
     direction: str                 # 'minimize' | 'maximize'
     expr: Expr                     # may contain Fluent('total-time') for (total-time)
 
 
-@dataclass
+@record
 class Problem:
     name: str
     file: str

@@ -10,14 +10,13 @@ from __future__ import annotations
 
 import bisect
 import re
-from dataclasses import dataclass
-from pathlib import Path
 from typing import Union
 
 from ..errors import CasplanError, warn
+from ..record import record
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Sym:
     """A symbol (name, variable, keyword or number) with its position."""
     text: str
@@ -33,7 +32,7 @@ class Sym:
         return self.text
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class SList:
     """A parenthesised list; ``line``/``col`` are those of its ``(``."""
     items: tuple["Node", ...]
@@ -63,7 +62,7 @@ Node = Union[Sym, SList]
 _TOKEN = re.compile(r"\s+|;[^\n]*|\(|\)|[^\s();]+")
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Document:
     """The first complete form of a file and the complete forms after it."""
     form: SList
@@ -153,7 +152,8 @@ def read_text(text: str, file: str) -> Document:
 def read_file(path: str) -> Document:
     """Read a PDDL file; a missing or unreadable file is a CasplanError at ``path``."""
     try:
-        text = Path(path).read_text(encoding="utf-8", errors="replace")
+        with open(path, encoding="utf-8", errors="replace") as file:
+            text = file.read()
     except OSError as exc:
         raise CasplanError(f"cannot read file: {exc.strerror or exc}", str(path)) from None
     return read_text(text, str(path))

@@ -14,16 +14,16 @@ from __future__ import annotations
 
 import threading
 import time
-from dataclasses import dataclass
 from fractions import Fraction
 
 import clingo
 from clingolpx import ClingoLPXTheory
 
-from ..encode.facts import BASE, Encoding
+from ..encode.facts import Encoding, base_program
+from ..record import record
 
 
-@dataclass
+@record
 class Answer:
     """An answer set with the values of its numeric variables."""
     atoms: list[clingo.Symbol]
@@ -54,7 +54,7 @@ class IncrementalSolver:
         started = time.perf_counter()
         # clingo-lpx's AST rewriting leaves these programs as they are (and, run
         # for many theories in one process, crashes): the text goes in directly
-        self.control.add("base", [], BASE.read_text() + "\n#program base.\n" + encoding.facts)
+        self.control.add("base", [], base_program() + "\n#program base.\n" + encoding.facts)
         self.ground([("base", []), ("state", [0])])
         self.setup_time = time.perf_counter() - started
         self.horizon = -1            # the last step grounded

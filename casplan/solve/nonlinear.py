@@ -19,7 +19,6 @@ values of the plan (clingo-lpx's values ignore the polynomials).
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 from fractions import Fraction
 
 import clingo
@@ -28,11 +27,12 @@ from ..encode.flows import FlowModel
 from . import polynomial as P
 from .polynomial import Poly
 from .system import EQ, Residual, System
+from ..record import record
 
 CHECK_TIMEOUT_MS = 20_000
 
 
-@dataclass
+@record
 class _Linear:
     """A clingo-lpx ``&sum`` atom: elements (condition literals, coefficient,
     variable), relation and bound."""

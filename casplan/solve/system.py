@@ -15,11 +15,11 @@ clingo-lpx.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from fractions import Fraction
 
 from . import polynomial as P
 from .polynomial import Poly
+from ..record import field, record
 
 EQ, LE, GE = "=", "<=", ">="
 _RANK = {"v": 5, "x": 5, "v_final": 4, "v_at": 4, "v_initial": 3, "tstart": 2, "tend": 1}
@@ -33,7 +33,7 @@ def pivot_order(name: str) -> tuple:
     return _RANK.get(head, 0), index, name
 
 
-@dataclass
+@record
 class Residual:
     """What is left of a system: constraints ``(poly, op, reasons, defines)``
     over its free variables (``defines`` names the variable a kept definition

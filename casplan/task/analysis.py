@@ -8,12 +8,12 @@ constraint theory from this, and ``casplan check`` reports it.
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass, field
 from typing import Iterator
 
 from .expr import (Atom, Condition, Expr, Fluent, atoms_of, comparisons_of, fluents_of,
                    functions_of, linearity)
 from .model import TOTAL_TIME, Effect, Task
+from ..record import field, record
 
 
 def _effects(task: Task) -> Iterator[Effect]:
@@ -86,7 +86,7 @@ def classify_fluents(task: Task) -> None:
                          else "static" for f in task.fluents}
 
 
-@dataclass
+@record
 class Summary:
     """What ``casplan check`` reports about a task."""
     objects: int

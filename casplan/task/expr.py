@@ -10,15 +10,16 @@ the validator converts them to floats once.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from fractions import Fraction
 from typing import Callable, Iterable, Iterator, Mapping, Union
+
+from ..record import record
 
 
 # --------------------------------------------------------------------------
 # numeric expressions
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Num:
     value: Fraction
 
@@ -26,7 +27,7 @@ class Num:
         return format_number(self.value)
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Fluent:
     """A numeric fluent ``(name arg ...)``; ground when no argument starts with ``?``."""
     name: str
@@ -36,7 +37,7 @@ class Fluent:
         return "(" + " ".join((self.name,) + self.args) + ")"
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class DurationVar:
     """``?duration`` of the enclosing durative action."""
 
@@ -44,7 +45,7 @@ class DurationVar:
         return "?duration"
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Op:
     """An operator applied to arguments: ``+ - * / ^ neg sin cos sqrt exp abs``."""
     op: str
@@ -359,7 +360,7 @@ def linear_form(expr: Expr) -> tuple[dict[Fluent, Fraction], Fraction] | None:
 # --------------------------------------------------------------------------
 # conditions
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Atom:
     """A Boolean fluent ``(predicate arg ...)``, or a static fact."""
     name: str
@@ -369,7 +370,7 @@ class Atom:
         return "(" + " ".join((self.name,) + self.args) + ")"
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Not:
     arg: "Condition"
 
@@ -377,7 +378,7 @@ class Not:
         return f"(not {self.arg})"
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class And:
     args: tuple["Condition", ...]
 
@@ -385,7 +386,7 @@ class And:
         return "(and " + " ".join(map(str, self.args)) + ")" if self.args else "(and)"
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Or:
     args: tuple["Condition", ...]
 
@@ -397,7 +398,7 @@ COMPARISONS = ("<", "<=", "=", ">=", ">")
 NEGATED = {"<": ">=", "<=": ">", "=": "!=", ">=": "<", ">": "<=", "!=": "="}
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Compare:
     """A numeric comparison ``(op left right)``."""
     op: str
@@ -412,7 +413,7 @@ class Compare:
         return simplify(Op("-", (self.left, self.right)))
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Equal:
     """Object equality ``(= ?x ?y)``; disappears when grounded."""
     left: str
@@ -422,7 +423,7 @@ class Equal:
         return f"(= {self.left} {self.right})"
 
 
-@dataclass(frozen=True, slots=True)
+@record(frozen=True, slots=True)
 class Quantified:
     """``exists`` / ``forall`` over typed variables; expanded when grounded."""
     kind: str

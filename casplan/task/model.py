@@ -8,14 +8,14 @@ and object equality are gone.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Callable, Iterator
 
 from .expr import Atom, Condition, Expr, Fluent, TRUE
+from ..record import field, record
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Assignment:
     """An instantaneous numeric effect: ``op`` is assign, increase, decrease,
     scale-up or scale-down; ``value`` may use ``?duration`` in at-end effects."""
@@ -27,7 +27,7 @@ class Assignment:
         return f"({self.op} {self.fluent} {self.value})"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Effect:
     """The instantaneous effect of one happening (action, snap action, event, TIL)."""
     add: tuple[Atom, ...] = ()
@@ -44,7 +44,7 @@ class Effect:
 NO_EFFECT = Effect()
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Rate:
     """A continuous effect: while its source is active, d fluent / dt gains ``rate``."""
     fluent: Fluent
@@ -54,7 +54,7 @@ class Rate:
         return f"d{self.fluent}/dt += {self.rate}"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class DurationConstraint:
     op: str        # '=', '<=', '>=', '<', '>'
     value: Expr    # over the state at the start of the action
@@ -63,7 +63,7 @@ class DurationConstraint:
         return f"({self.op} ?duration {self.value})"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Action:
     """A ground instantaneous action."""
     name: str                  # 'refuel gen tank1' style: schema and arguments
@@ -75,7 +75,7 @@ class Action:
     kind = "action"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class DurativeAction:
     name: str
     schema: str
@@ -91,7 +91,7 @@ class DurativeAction:
     kind = "durative"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Process:
     name: str
     schema: str
@@ -102,7 +102,7 @@ class Process:
     kind = "process"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Event:
     name: str
     schema: str
@@ -113,20 +113,20 @@ class Event:
     kind = "event"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Invariant:
     """A global invariant (ENHSP ``:constraint``) that must hold at all times."""
     name: str
     condition: Condition
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class TimedLiteral:
     time: Fraction
     effect: Effect
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Metric:
     direction: str             # 'minimize' | 'maximize'
     expr: Expr                 # may contain the fluent (total-time)
@@ -135,7 +135,7 @@ class Metric:
 TOTAL_TIME = Fluent("total-time")
 
 
-@dataclass
+@record
 class Task:
     """A ground PDDL+ planning task."""
     domain_name: str

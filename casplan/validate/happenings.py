@@ -8,16 +8,16 @@ are checked against the same state and applied together.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from fractions import Fraction
 
 from ..errors import CasplanError
 from ..plan import Plan
+from ..record import record
 from ..task.expr import TRUE, Condition
 from ..task.model import DurativeAction, Effect, Task
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Snap:
     kind: str                     # 'action' | 'start' | 'end' | 'til'
     op: object                    # Action, DurativeAction or TimedLiteral
@@ -54,7 +54,7 @@ class Snap:
         return self.op.effect
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Happening:
     time: Fraction
     snaps: tuple[Snap, ...]

@@ -11,9 +11,9 @@ each effect claims what it writes.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Sequence
 
+from ..record import record
 from ..task.expr import Condition, atoms_of, comparisons_of, fluents_of
 from ..task.model import Effect
 
@@ -21,7 +21,7 @@ SHARED = -1                     # owner of a resource read by several members
 READ, ADD, DELETE, UPDATE, ASSIGN = "read", "add", "delete", "update", "assign"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Member:
     """Something applied at a happening: a snap action or an event."""
     name: str
@@ -29,7 +29,7 @@ class Member:
     effect: Effect
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Conflict:
     first: str
     second: str | None          # None: the member conflicts with itself

@@ -11,9 +11,9 @@ would be validated as if it were the plan the user meant.
 """
 from __future__ import annotations
 
+import os
 import re
 from fractions import Fraction
-from pathlib import Path
 
 from ..errors import CasplanError
 from ..plan import Plan, PlanStep
@@ -25,18 +25,19 @@ _STEP = re.compile(
     rf"\s*(?:\[\s*(?P<duration>{_NUMBER})\s*\])?\s*$")
 
 
-def read_plan(source: str | Path, task: Task, name: str | None = None) -> Plan:
+def read_plan(source: str | os.PathLike, task: Task, name: str | None = None) -> Plan:
     """The plan in ``source`` (a path, or the plan text itself when it is a str
     holding a newline or a parenthesis, or is blank). Every step must name an
     action of ``task`` with the right arguments; CasplanError otherwise, with
     the location ``plan:line:col``."""
-    if isinstance(source, Path) or not _looks_like_text(source):
-        path = Path(source)
+    if isinstance(source, os.PathLike) or not _looks_like_text(source):
+        path = os.fspath(source)
         try:
-            text = path.read_text(encoding="utf-8", errors="replace")
+            with open(path, encoding="utf-8", errors="replace") as file:
+                text = file.read()
         except OSError as error:
             raise CasplanError(f"cannot read the plan: {error.strerror}", str(path)) from None
-        name = name or str(path)
+        name = name or path
     else:
         text = source
         name = name or "plan"

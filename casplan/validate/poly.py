@@ -8,10 +8,11 @@ condition changes by root finding instead of by sampling.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+
+from ..record import record
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Poly:
     """``coeffs[i]`` is the coefficient of ``t**i``; no trailing zeros."""
     coeffs: tuple[float, ...]

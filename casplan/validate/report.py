@@ -4,10 +4,10 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
+from ..record import field, record
 from ..task.expr import Condition
 
 # reasons that mean the input could not be validated at all (exit status 2)
@@ -30,7 +30,7 @@ def format_value(v: float | Fraction) -> str:
     return f"{v:.10g}"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class TraceEntry:
     """One point of the execution: what happened at ``time`` and the values after."""
     time: Fraction | float
@@ -50,7 +50,7 @@ class TraceEntry:
                 "atoms": list(self.atoms)}
 
 
-@dataclass
+@record
 class Report:
     """``valid`` plus, for a failure, VAL's reason ``category`` (goal-not-satisfied,
     precondition, duration, invariant, mutex, event-twice, undefined-value), the

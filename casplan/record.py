@@ -1,0 +1,125 @@
+"""Plain data classes, made cheaply at import.
+
+``dataclasses.dataclass`` compiles each generated method separately (and makes
+slotted classes twice); on casplan's roughly sixty record classes that took
+about 30 ms of every run's 130 ms start-up, measured. ``record`` writes the
+same methods (``__init__``, ``__eq__``, ``__hash__``; ``__repr__`` is shared)
+and compiles them in one go per class. It covers what casplan uses: fields
+from the class's own annotations, defaults, ``field(default_factory=...)``,
+``frozen``, ``slots`` and ``eq``; no inheritance of fields.
+"""
+from __future__ import annotations
+
+from typing import Any, Callable
+
+
+class FrozenInstanceError(AttributeError):
+    """Assignment to a field of a frozen record."""
+
+
+class _Factory:
+    __slots__ = ("make",)
+
+    def __init__(self, make: Callable[[], Any]) -> None:
+        self.make = make
+
+
+def field(*, default_factory: Callable[[], Any]) -> Any:
+    """A field whose default is made afresh for each instance."""
+    return _Factory(default_factory)
+
+
+def record(cls=None, /, *, frozen: bool = False, slots: bool = False, eq: bool = True):
+    """Give ``cls`` an ``__init__`` over its annotated fields, a ``__repr__``,
+    and value equality (with a hash when frozen), like ``dataclass``."""
+    def wrap(cls):
+        return _make(cls, frozen, slots, eq)
+    return wrap if cls is None else wrap(cls)
+
+
+def fields(instance) -> tuple[str, ...]:
+    """The field names of a record, in order."""
+    return type(instance)._fields
+
+
+def is_record(x) -> bool:
+    return not isinstance(x, type) and hasattr(type(x), "_fields")
+
+
+def replace(instance, **changes):
+    """A copy of ``instance`` with some fields changed."""
+    values = {name: getattr(instance, name) for name in instance._fields}
+    values.update(changes)
+    return type(instance)(**values)
+
+
+def as_dict(instance) -> dict[str, Any]:
+    """The fields of a record by name (values as they are, not converted)."""
+    return {name: getattr(instance, name) for name in instance._fields}
+
+
+def _repr(self) -> str:
+    inner = ", ".join(f"{name}={getattr(self, name)!r}" for name in self._fields)
+    return f"{type(self).__qualname__}({inner})"
+
+
+def _frozen_setattr(self, name, value):
+    raise FrozenInstanceError(f"cannot assign to field {name!r}")
+
+
+def _frozen_delattr(self, name):
+    raise FrozenInstanceError(f"cannot delete field {name!r}")
+
+
+_MISSING = object()
+
+
+def _make(cls, frozen: bool, slots: bool, eq: bool):
+    names = tuple(cls.__dict__.get("__annotations__", {}))
+    namespace: dict[str, Any] = {"_MISSING": _MISSING, "_set": object.__setattr__}
+    params, body = [], []
+    for name in names:
+        default = cls.__dict__.get(name, _MISSING)
+        if isinstance(default, _Factory):
+            namespace[f"_make_{name}"] = default.make
+            params.append(f"{name}=_MISSING")
+            value = f"_make_{name}() if {name} is _MISSING else {name}"
+        else:
+            if default is not _MISSING:
+                namespace[f"_default_{name}"] = default
+                params.append(f"{name}=_default_{name}")
+            elif params and "=" in params[-1]:
+                raise TypeError(f"{cls.__name__}: field {name} without a default follows one with a default")
+            else:
+                params.append(name)
+            value = name
+        body.append(f"    _set(self, {name!r}, {value})" if frozen else f"    self.{name} = {value}")
+    post = "__post_init__" in cls.__dict__
+    source = [f"def __init__(self, {', '.join(params)}):", *(body or ["    pass"])]
+    if post:
+        source.append("    self.__post_init__()")
+    own = "(" + "".join(f"self.{n}, " for n in names) + ")"
+    other = "(" + "".join(f"other.{n}, " for n in names) + ")"
+    if eq:
+        source += ["def __eq__(self, other):",
+                   "    if other.__class__ is self.__class__:",
+                   f"        return {own} == {other}",
+                   "    return NotImplemented"]
+        if frozen:
+            source += ["def __hash__(self):", f"    return hash({own})"]
+    exec("\n".join(source), namespace)
+
+    # defaults live in __init__; a slotted class cannot also keep them as class attributes
+    attributes = {k: v for k, v in cls.__dict__.items()
+                  if k not in ("__dict__", "__weakref__") and not (k in names and slots)
+                  and not isinstance(v, _Factory)}
+    attributes.update(__init__=namespace["__init__"], _fields=names, __match_args__=names)
+    attributes.setdefault("__repr__", _repr)
+    if eq:
+        attributes["__eq__"] = namespace["__eq__"]
+        attributes["__hash__"] = namespace["__hash__"] if frozen else None
+    if frozen:
+        attributes.update(__setattr__=_frozen_setattr, __delattr__=_frozen_delattr)
+    if slots:
+        attributes["__slots__"] = names
+    return type(cls)(cls.__name__, cls.__bases__, attributes)
