@@ -20,6 +20,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+from casplan.bench.session import compile_bytecode
 from planner_speed import SHARED, run_one
 
 # SMTPlan+ wall seconds per instance (peers/RESULTS.md, scaled/README.md); None: timeout
@@ -61,6 +62,7 @@ def main() -> int:
     parser.add_argument("--limit", type=float, default=60.0)
     parser.add_argument("--repeat", type=int, default=1)
     args = parser.parse_args()
+    compile_bytecode()
     print("| folder | casplan (s) | total | plans | SMTPlan+ (s) | total |")
     print("|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as scratch:

@@ -18,15 +18,17 @@ import sys
 import time
 from pathlib import Path
 
+from casplan.bench.session import compile_bytecode
+
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = ROOT.parent / "shared"
-PYTHON = ROOT / ".venv" / "bin" / "python"
+CASPLAN = ROOT / ".venv" / "bin" / "casplan"      # the command a user runs
 
 
 def run_one(domain: Path, problem: Path, extra: list[str], limit: float) -> tuple[float, str]:
     started = time.perf_counter()
     try:
-        done = subprocess.run([str(PYTHON), "-m", "casplan", "plan", str(domain), str(problem),
+        done = subprocess.run([str(CASPLAN), "plan", str(domain), str(problem),
                                "--time-limit", str(limit), *extra],
                               capture_output=True, text=True, timeout=limit + 30, cwd=ROOT)
     except subprocess.TimeoutExpired:
@@ -50,6 +52,7 @@ def main() -> int:
     parser.add_argument("--repeat", type=int, default=1)
     parser.add_argument("--max-steps", type=int)
     args = parser.parse_args()
+    compile_bytecode()
     extra = []
     for flag in ("encoding", "solver", "max_steps"):
         value = getattr(args, flag)

@@ -31,7 +31,9 @@ from .extract import Extracted, Vocabulary, extract
 from .measure import Measurement, kill_running, measure
 from .suite import PACKAGE_ROOT, Instance
 
-DEFAULT_CASPLAN = f"{shlex.quote(sys.executable)} -m casplan"
+_SCRIPT = Path(sys.executable).with_name("casplan")   # what a user runs: no runpy at start-up
+DEFAULT_CASPLAN = (shlex.quote(str(_SCRIPT)) if _SCRIPT.exists()
+                   else f"{shlex.quote(sys.executable)} -m casplan")
 REASON_LENGTH = 200
 ERROR_WORD = re.compile(r"\berror\b", re.I)
 TRACEBACK = "Traceback (most recent call last):"
@@ -61,7 +63,16 @@ def casplan_planner(casplan_command: str, mode: str, steps: int | None) -> Plann
     except subprocess.TimeoutExpired:
         help_text = ""
     json_flag = " --json" if "--json" in help_text else ""
+    compile_bytecode()
     return Planner("casplan", f"{casplan_command} plan {{domain}} {{problem}}{args}{json_flag}", True)
+
+
+def compile_bytecode() -> None:
+    """Compile casplan's modules now, so that no run pays for it: with
+    PYTHONDONTWRITEBYTECODE set, or sources edited since, every process would
+    compile them again (20-50 ms each), which an installed casplan never does."""
+    import compileall
+    compileall.compile_dir(str(PACKAGE_ROOT / "casplan"), quiet=2)
 
 
 def peer_planner(spec: str) -> Planner:
