@@ -144,7 +144,11 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
             if step.kind != "discretise":
                 solver.refine(step.text, step.parts)
             ground = time.perf_counter() - started
-    return result(None, "bound", last, f"no plan with at most {last} steps")
+    message = f"no plan with at most {last} steps"
+    if task.processes and not deadline.passed() and solver.solve_ending_by_waiting(deadline.left()):
+        message += (f"; with {last} steps the goal is reached only by waiting after the last "
+                    "happening, and a PDDL+ plan ends at its last happening (as in VAL)")
+    return result(None, "bound", last, message)
 
 
 def _solver(encoding: Encoding, options: PlannerOptions):

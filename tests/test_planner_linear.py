@@ -69,9 +69,12 @@ def test_hand_built_task():
 def test_folders_without_a_plan_under_val_semantics(folder):
     """These need the fuel to last exactly (1000 - 20N + 20N): with VAL's plan end
     (the last action) and its 1e-4 slack on event conditions no plan exists; the
-    planner says so within its bound."""
+    planner says so within its bound, and where a plan that ends by waiting for
+    the generator would reach the goal, it says that too."""
     task, result = solve(folder, "p01", max_steps=6)
-    assert result.status == "bound" and result.message == "no plan with at most 6 steps"
+    assert result.status == "bound" and result.message.startswith("no plan with at most 6 steps")
+    waiting = "the goal is reached only by waiting after the last happening" in result.message
+    assert waiting == (folder == "generator-linear-enhsp")
 
 
 @pytest.mark.slow

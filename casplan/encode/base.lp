@@ -31,6 +31,10 @@ holds(F,0) :- init(F).
 &sum{ tstart(0) } = 0.
 pending(K,0) :- til(K,_,_).
 undefined(N,0) :- uninitialised(N).
+% Switched on only to explain a failure (casplan/planner.py): may the plan end
+% by waiting after its last happening? A PDDL+ plan may not (it ends at its last
+% happening, as in VAL), but some planners' plans do.
+#external end_by_waiting.
 
 
 #program state(s).
@@ -245,7 +249,7 @@ require(C,next,t) :- query(t), goal(C).
 require(C,next,t) :- query(t), invariant(C).
 :- query(t), open(D,S,t).
 :- query(t), pending(K,J), J = t+1.
-:- query(t), not settled(t).
+:- query(t), not settled(t), not end_by_waiting.
 % no event is left to fire after the last happening
 1 { final_false(E,J,t) : falsifier(E,J,_,_) } 1 :- query(t), event(E), enabled(E,t+1).
 need(L,next,t) :- final_false(E,J,t), falsifier(E,J,L,_).

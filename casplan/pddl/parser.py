@@ -937,10 +937,10 @@ def _undeclared_in_init(kind: str, body: _Body, node: Node) -> bool:
     if _typo_of(sym.text, table):
         body.resolve(kind, table, sym)
     if kind == "function":
-        table[sym.text] = tuple((f"?x{i}", body.objects.get(getattr(a, "text", ""), "object"))
-                                for i, a in enumerate(node[1:]))
         body.warnings.once(f"init {sym.text}", f"undeclared function '{sym.text}' is declared "
                            f"from its value in :init {_declared(table)}", sym.where)
+        table[sym.text] = tuple((f"?x{i}", body.objects.get(getattr(a, "text", ""), "object"))
+                                for i, a in enumerate(node[1:]))
         return False
     body.warnings.once(f"init {sym.text}", f"undeclared {kind} '{sym.text}' in :init is ignored "
                        f"{_declared(table)}", sym.where)

@@ -70,7 +70,10 @@ class IncrementalSolver:
         if parts:
             self.ground(parts)
         if self.asked is not None and self.asked != horizon:
-            self.control.assign_external(_query(self.asked), False)
+            # released, not just set false: horizons only grow, and clingo then
+            # drops the old goal checks, whose constraints otherwise stay in
+            # clingo-lpx's tableau and slow every later search several times
+            self.control.release_external(_query(self.asked))
         self.control.assign_external(_query(horizon), True)
         self.asked = horizon
         self.theory.prepare(self.control)
@@ -115,6 +118,16 @@ class IncrementalSolver:
         if found:
             return "sat", found[0], elapsed
         return ("timeout" if result.interrupted else "unsat"), None, elapsed
+
+    def solve_ending_by_waiting(self, timeout: float | None) -> bool:
+        """Whether the current horizon has a plan once the plan may end by
+        waiting after its last happening (base.lp, end_by_waiting)."""
+        wait = clingo.Function("end_by_waiting")
+        self.control.assign_external(wait, True)
+        try:
+            return self.solve(timeout)[0] == "sat"
+        finally:
+            self.control.assign_external(wait, False)
 
     def statistics(self) -> dict:
         stats = self.control.statistics

@@ -56,20 +56,30 @@ class Residual:
 class System:
     def __init__(self) -> None:
         self.equalities: list[tuple[Poly, int]] = []
-        self.comparisons: list[tuple[Poly, str, int, str | None]] = []
+        self.comparisons: list[tuple[Poly, str, int, str | None] | None] = []   # None: merged
         self.protected: set[str] = set()
+        self.bounds: dict[frozenset, int] = {}   # q >= 0 -> its index in comparisons
 
     def add(self, poly: Poly, op: str, reasons: int, defines: str | None = None) -> None:
         """``poly op 0``. An equality that ``defines`` a variable is kept as it
         is and the variable is never eliminated: substituting one sub-step
         state of a discretised flow into the next would double the degree of
-        the polynomials at every sub-step."""
+        the polynomials at every sub-step. Two opposite inequalities (a time
+        pinned by a timed literal: t <= 50 and t >= 50) become an equality, so
+        that the variable is eliminated too."""
         if defines is not None:
             self.protected.add(defines)
             self.comparisons.append((poly, op, reasons, defines))
         elif op == EQ:
             self.equalities.append((poly, reasons))
         else:
+            sign = 1 if op == GE else -1
+            opposite = self.bounds.get(frozenset((m, -sign * c) for m, c in poly.items()))
+            if opposite is not None and self.comparisons[opposite] is not None:
+                self.equalities.append((poly, reasons | self.comparisons[opposite][2]))
+                self.comparisons[opposite] = None
+                return
+            self.bounds[frozenset((m, sign * c) for m, c in poly.items())] = len(self.comparisons)
             self.comparisons.append((poly, op, reasons, None))
 
     def reduce(self) -> Residual:
@@ -108,7 +118,7 @@ class System:
             rest = dict(p)
             del rest[((x, 1),)]
             define(x, P.scale(rest, -1 / coeff), reasons)
-        for p, op, reasons, defines in pending + self.comparisons:
+        for p, op, reasons, defines in pending + [c for c in self.comparisons if c is not None]:
             p, reasons = substituted(p, reasons)
             if P.variables(p):
                 out.constraints.append((p, op, reasons, defines))
