@@ -28,7 +28,7 @@ def tracked_fluents(task: Task, constants: list[Fraction]) -> dict[Fluent, int]:
     are extra offsets (margin, slack) that bounds may be shifted by."""
     values: dict[Fluent, list[Fraction]] = {f: [task.init_values[f]] if f in task.init_values else []
                                             for f, kind in task.fluent_class.items() if kind == "discrete"}
-    for effect in _effects(task):
+    for effect in task.effects():
         for a in effect.numeric:
             if a.fluent not in values:
                 continue
@@ -56,16 +56,6 @@ def _linear(cmp: Compare) -> bool:
     return linear_form(cmp.difference()) is not None
 
 
-def _effects(task: Task):
-    for a in task.actions:
-        yield a.effect
-    for d in task.durative_actions:
-        yield d.start_effect
-        yield d.end_effect
-    for e in task.events:
-        yield e.effect
-    for t in task.timed_literals:
-        yield t.effect
 
 
 def landmarks(task: Task) -> list:

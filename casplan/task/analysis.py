@@ -12,20 +12,8 @@ from typing import Iterator
 
 from .expr import (Atom, Condition, Expr, Fluent, atoms_of, comparisons_of, fluents_of,
                    functions_of, linearity)
-from .model import TOTAL_TIME, Effect, Task
+from .model import TOTAL_TIME, Task
 from ..record import field, record
-
-
-def _effects(task: Task) -> Iterator[Effect]:
-    for a in task.actions:
-        yield a.effect
-    for d in task.durative_actions:
-        yield d.start_effect
-        yield d.end_effect
-    for e in task.events:
-        yield e.effect
-    for t in task.timed_literals:
-        yield t.effect
 
 
 def conditions(task: Task) -> Iterator[tuple[str, Condition]]:
@@ -51,7 +39,7 @@ def expressions(task: Task) -> Iterator[Expr]:
         for cmp in comparisons_of(c):
             yield cmp.left
             yield cmp.right
-    for eff in _effects(task):
+    for eff in task.effects():
         for a in eff.numeric:
             yield a.fluent
             yield a.value
@@ -71,7 +59,7 @@ def classify_fluents(task: Task) -> None:
     atoms: set[Atom] = set(task.init_true)
     for _, c in conditions(task):
         atoms.update(a for a, _ in atoms_of(c))
-    for eff in _effects(task):
+    for eff in task.effects():
         atoms.update(eff.add)
         atoms.update(eff.delete)
     fluents: set[Fluent] = set(task.init_values)
@@ -79,7 +67,7 @@ def classify_fluents(task: Task) -> None:
         fluents |= fluents_of(e)
     fluents.discard(TOTAL_TIME)
     continuous = {r.fluent for src in (*task.durative_actions, *task.processes) for r in src.rates}
-    discrete = {a.fluent for eff in _effects(task) for a in eff.numeric} - continuous
+    discrete = {a.fluent for eff in task.effects() for a in eff.numeric} - continuous
     task.atoms = tuple(sorted(atoms, key=str))
     task.fluents = tuple(sorted(fluents, key=str))
     task.fluent_class = {f: "continuous" if f in continuous else "discrete" if f in discrete

@@ -169,6 +169,19 @@ class Task:
         yield from self.processes
         yield from self.events
 
+    def effects(self) -> Iterator[Effect]:
+        """Every discrete effect: of actions, both ends of durative actions,
+        events and timed initial literals."""
+        for a in self.actions:
+            yield a.effect
+        for d in self.durative_actions:
+            yield d.start_effect
+            yield d.end_effect
+        for e in self.events:
+            yield e.effect
+        for t in self.timed_literals:
+            yield t.effect
+
     def operator(self, name: str):
         """A ground action or durative action by its plan name (``schema arg ...``),
         grounded on demand when the grounder pruned it; None if it does not exist."""
