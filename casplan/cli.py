@@ -58,5 +58,15 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def entry() -> None:
+    """The ``casplan`` command: ``main``, then the process ends without the
+    interpreter's teardown, which (freeing clingo's grounder and solver and
+    every module) took 8 of the 80 ms a small plan takes, measured. Files are
+    closed by then; only the standard streams need flushing."""
+    status = main()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (BrokenPipeError, ValueError):     # the reader has gone
+            status = status or 1
+    os._exit(status)
