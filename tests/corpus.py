@@ -24,8 +24,6 @@ BROKEN = [
     ("hasp", "domain-cost.pddl", None, "expected '(define ...)' at the start of the file, found 'qq'"),
     ("car-nyx", "domain.pddl", ["p12.pddl"],
      "PDDL3 trajectory constraints (:constraints) are not supported"),
-    ("zermelo", "domain.pddl", None,                                        # init has (ahead)
-     "wrong number of arguments for predicate 'ahead': expected 1, found 0"),
 ]
 
 

@@ -223,3 +223,18 @@ def test_misspelt_init_name_is_an_error_other_undeclared_names_a_warning(tmp_pat
     assert problem.init_values == {Fluent("uptime", ("g",)): 0}
     assert ("p.pddl:3:29: warning: undeclared function 'uptime' is declared from its value in :init"
             in capsys.readouterr().err)
+
+
+def test_fact_without_arguments_names_the_only_objects_of_its_types(tmp_path, capsys):
+    """Choice: zermelo's '(ahead)' for '(ahead ?s - ship)' with one ship is read as
+    '(ahead the_boat)', with a warning; with two tanks '(available)' stays an error."""
+    from casplan.task.expr import Atom
+    from tests.corpus import BENCHMARKS
+    folder = BENCHMARKS / "zermelo"
+    problem = parse_problem(str(folder / "p01.pddl"), parse_domain(str(folder / "domain.pddl")))
+    assert Atom("ahead", ("the_boat",)) in problem.init_true
+    assert ("p01.pddl:23:9: warning: '(ahead)' has no arguments, but 'ahead' takes 1: read as "
+            "'(ahead the_boat)', the only ship there is" in capsys.readouterr().err)
+    two = PROBLEM.replace("t1 - tank", "t1 t2 - tank").replace("(available t1)", "(available)")
+    path, e = problem_error(tmp_path, two)
+    check(e, path, 3, 10, "wrong number of arguments for predicate 'available': expected 1, found 0")

@@ -27,6 +27,7 @@ from .ast import (ActionSchema, AddEffect, ConditionalEffect, ConstraintSchema,
                   DurativeActionSchema, Effect, Metric, NumericEffect, Parameters,
                   Position, Problem, TimedLiteral, UniversalEffect)
 from .reader import Document, Node, SList, Sym, read_file, read_text
+from .types import Types
 
 _NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
 _NUMERIC_START = re.compile(r"[-+]?\.?\d")
@@ -919,7 +920,27 @@ def _init_literal(node: Node, body: _Body) -> AddEffect | DeleteEffect | Numeric
         return DeleteEffect(body.atom(inner, {}))
     if _undeclared_in_init("predicate", body, node):
         return None
-    return AddEffect(body.atom(node, {}))
+    return AddEffect(body.atom(_sole_objects(node, body), {}))
+
+
+def _sole_objects(node: SList, body: _Body) -> SList:
+    """Tolerated: a fact written without its arguments where each parameter's
+    type has exactly one object (every zermelo problem's ``(ahead)``, with one
+    ship) names those objects; with a warning."""
+    name = body.lookup("predicate", body.predicates, node[0]) if len(node) == 1 else None
+    params = body.predicates.get(name, ()) if name else ()
+    if not params:
+        return node
+    types = Types(body.types, body.objects)
+    sole = [types.members(kind) for _, kind in params]
+    if any(len(objects) != 1 for objects in sole):
+        return node
+    args = tuple(Sym(objects[0], node.file, node.line, node.col) for objects in sole)
+    filled = SList((node[0], *args), node.file, node.line, node.col)
+    body.warnings.once(f"sole {name}", f"'{node}' has no arguments, but '{name}' takes "
+                       f"{len(params)}: read as '{filled}', the only "
+                       f"{' and '.join(kind for _, kind in params)} there is", node.where)
+    return filled
 
 
 def _undeclared_in_init(kind: str, body: _Body, node: Node) -> bool:

@@ -12,42 +12,13 @@ from typing import Iterable, Iterator
 
 from ..errors import CasplanError, UnsupportedError
 from ..pddl import ast
+from ..pddl.types import Types
 from . import model
 from .expr import (FALSE, TRUE, And, Atom, Compare, Condition, Equal, Fluent, Not, Num, Or,
                    Quantified, compare_values, conjuncts, fluents_of, make_and, make_or, simplify,
                    substitute)
 
 Binding = dict[str, str]
-
-
-class _Types:
-    """Which objects belong to which type (subtypes and ``either`` included)."""
-
-    def __init__(self, domain: ast.Domain, objects: dict[str, str]):
-        self.parent = dict(domain.types)
-        self.objects = objects
-        self._cache: dict[str, tuple[str, ...]] = {}
-
-    def is_subtype(self, sub: str, sup: str) -> bool:
-        seen = set()
-        while sub not in seen:
-            if sub == sup:
-                return True
-            seen.add(sub)
-            sub = self.parent.get(sub, "object")
-        return sup == "object"
-
-    def accepts(self, type_name: str, obj_type: str) -> bool:
-        if type_name.startswith("either "):
-            return any(self.is_subtype(obj_type, t) for t in type_name.split()[1:])
-        return self.is_subtype(obj_type, type_name)
-
-    def members(self, type_name: str) -> tuple[str, ...]:
-        found = self._cache.get(type_name)
-        if found is None:
-            found = tuple(o for o, t in self.objects.items() if self.accepts(type_name, t))
-            self._cache[type_name] = found
-        return found
 
 
 def _effect_items(effects: Iterable[ast.Effect]) -> Iterator[ast.Effect]:
@@ -75,7 +46,7 @@ class Grounder:
         self.domain = domain
         self.problem = problem
         self.objects = {**domain.constants, **problem.objects}
-        self.types = _Types(domain, self.objects)
+        self.types = Types(domain.types, self.objects)
         changed_predicates, changed_functions = set(), set()
         for e in _all_effects(domain, problem):
             if isinstance(e, (ast.AddEffect, ast.DeleteEffect)):
