@@ -134,3 +134,21 @@ def test_ezcsp_syntax():
     assert "cspvar(tend(1))." in text
     assert "required(tend(1) - (tstart(1)) >= 0)." in text
     assert not [line for line in text.splitlines() if line.startswith("&sum")]
+
+
+def test_exclusive_dnf_parts_hold_one_at_a_time_exactly_when_the_condition_does():
+    """A process or event with a disjunctive condition is encoded as parts with
+    conjunctive conditions (solar-rover-enhsp's end_usebattery); at most one part
+    may hold in any state, and one does whenever the condition holds."""
+    from itertools import product as assignments
+    from casplan.encode.conditions import exclusive_dnf
+    from casplan.task.expr import And, Atom, Not, Or
+    a, b, c, d = (Atom(x) for x in "abcd")
+    cond = And((d, Or((Not(a), Not(b), And((c, a))))))
+    parts = exclusive_dnf(cond)
+    assert len(parts) > 1
+    for values in assignments([False, True], repeat=4):
+        truth = dict(zip((a, b, c, d), values))
+        holds = truth[d] and (not truth[a] or not truth[b] or (truth[c] and truth[a]))
+        held = sum(all(truth[atom] == positive for atom, positive in part) for part in parts)
+        assert held == int(holds), values

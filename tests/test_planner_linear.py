@@ -29,6 +29,7 @@ def assert_valid(task, result):
 @pytest.mark.parametrize("folder,problem", [
     ("generator-linear", "p01"), ("generator-linear", "p04"), ("generator-linear-dino", "p02"),
     ("solar-rover", "p01"), ("baxter", "p01"), ("sleeping-beauty", "p01"), ("sleeping-beauty", "p02"),
+    ("solar-rover-enhsp", "p01"),      # an event with a disjunctive condition
 ])
 def test_plans_are_valid(folder, problem):
     assert_valid(*solve(folder, problem))

@@ -99,8 +99,12 @@ def _flow_report(result) -> list[str]:
               if k.startswith("z3")}
     if theory:
         lines.append(f"non-linear theory: {theory.get('z3 checks', 0)} checks, "
-                     f"{theory.get('z3 nogoods', 0)} nogoods learned, "
-                     f"{theory.get('z3 calls', 0)} Z3 calls, {theory.get('z3 time', 0):.3f} s")
+                     f"{theory.get('z3 nogoods', 0)} nogoods learned "
+                     f"({theory.get('z3 temporary nogoods', 0)} of them unproven or for the "
+                     f"current discretisation, kept for one search only), "
+                     f"{theory.get('z3 calls', 0)} Z3 calls ({theory.get('z3 unknown', 0)} "
+                     f"undecided), {theory.get('z3 numeric failures', 0)} discretised systems "
+                     f"the numerical method could not solve, {theory.get('z3 time', 0):.3f} s")
     if result.plan is not None:
         lines.append(f"plan flows: {result.flows}")
     return lines

@@ -119,6 +119,9 @@ need(L,initial,t) :- is_false(P,J,t), stopped(P,t), falsifier_exact(P,J,L).
 need(L,final,t) :- is_false(P,J,t), process(P), falsifier_exact(P,J,L).
 
 1 { occurs(E,t) ; is_false(E,J,t) : falsifier(E,J,_,_) } 1 :- event(E), enabled(E,t).
+% an event that would start a cascade firing it again at once (casplan/encode/
+% cascades.py) makes the plan invalid
+:- occurs(E,t), refires(E).
 need(L,final,t) :- is_false(E,J,t), event(E), falsifier(E,J,L,_).
 need(Lc,final,t) :- occurs(E,t), event(E), numcond(E,_,_,Lc).
 % an event fires at the first instant its condition holds: either the step has
@@ -179,9 +182,15 @@ assigned(N,t) :- occurs(H,t), effect(H,N,X), not effect_coef(X,N,_,_).
 ab(N,t) :- active(S,t), changes(S,N).
 :- ab(N,t), undefined(N,t).
 &sum{ v_final(N,t); -v_initial(N,t) } = 0 :- numeric(N), not ab(N,t).
-&sum{ v_final(N,t); -v_initial(N,t); -v(contrib(N,S),t) : changes(S,N) } = 0 :- ab(N,t).
-&sum{ v(contrib(N,S),t) } = 0 :- ab(N,t), changes(S,N), not active(S,t).
-&sum{ v(contrib(N,S),t); -P/Q*tend(t); P/Q*tstart(t) } = 0 :- active(S,t), rate(S,N,P,Q).
+% A fluent whose every source has a constant rate (rate_scale(N,L): L times
+% each rate is an integer) changes by its net rate K/L times the duration: one
+% constraint per step and net rate instead of one per source, which keeps
+% clingo-lpx's tableau small.
+net_rate(N,t,K) :- ab(N,t), rate_scale(N,L), K = #sum{ P*L/Q,S : active(S,t), rate(S,N,P,Q) }.
+&sum{ v_final(N,t); -v_initial(N,t); -K/L*tend(t); K/L*tstart(t) } = 0 :- net_rate(N,t,K), rate_scale(N,L).
+&sum{ v_final(N,t); -v_initial(N,t); -v(contrib(N,S),t) : changes(S,N) } = 0 :- ab(N,t), not rate_scale(N,_).
+&sum{ v(contrib(N,S),t) } = 0 :- ab(N,t), changes(S,N), not active(S,t), not rate_scale(N,_).
+&sum{ v(contrib(N,S),t); -P/Q*tend(t); P/Q*tstart(t) } = 0 :- active(S,t), rate(S,N,P,Q), not rate_scale(N,_).
 factor(S,N,t,K) :- active(S,t), lrate(S,N,_),
     K = #sum{ C,const : lrate_const(S,N,C); C*V,M : lrate_coef(S,N,M,C), val(M,t,V) }.
 :- active(S,t), lrate_coef(S,N,M,_), undefined(M,t).
@@ -277,11 +286,15 @@ fraction(x,P,Q) :- checkpoint_must(x,_,P,Q).
 % the value there: the start value plus each active source's contribution up
 % to there, P/Q of the whole for a rate constant within the step
 watched(N,x) :- need_at(L,x), coef(L,N,_,_).
-at_contrib(N,S,x) :- watched(N,x), changes(S,N), active(S,i).
+% (with only constant rates, the value moves linearly from v_initial to v_final)
+&sum{ v_at(N,x); -R/Q*v_initial(N,i); -P/Q*v_final(N,i) } = 0 :-
+    watched(N,x), rate_scale(N,_), fraction(x,P,Q), R = Q-P.
+at_contrib(N,S,x) :- watched(N,x), changes(S,N), active(S,i), not rate_scale(N,_).
 at_contrib(M,S,x) :- at_contrib(N,S,x), ratio(S,N,M,_,_).
 constant_rate(S,N) :- rate(S,N,_,_).
 constant_rate(S,N) :- lrate(S,N,_).
-&sum{ v_at(N,x); -v_initial(N,i); -v(contrib(N,S),at(x)) : at_contrib(N,S,x) } = 0 :- watched(N,x).
+&sum{ v_at(N,x); -v_initial(N,i); -v(contrib(N,S),at(x)) : at_contrib(N,S,x) } = 0 :-
+    watched(N,x), not rate_scale(N,_).
 &sum{ v(contrib(N,S),at(x)); -P/Q*v(contrib(N,S),i) } = 0 :-
     at_contrib(N,S,x), constant_rate(S,N), fraction(x,P,Q).
 &sum{ v(contrib(N,S),at(x)); -P/Q*v(contrib(M,S),at(x)) } = 0 :-

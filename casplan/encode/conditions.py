@@ -20,7 +20,7 @@ from itertools import product
 
 from ..errors import UnsupportedError
 from ..record import record
-from ..task.expr import (And, Atom, Compare, Condition, Fluent, Not, Or, linear_form,
+from ..task.expr import (NEGATED, And, Atom, Compare, Condition, Fluent, Not, Or, linear_form,
                          push_negation)
 from .names import Names, rational
 
@@ -122,6 +122,8 @@ def dnf(cond: Condition) -> list[list[Literal]]:
         if isinstance(c, Not):
             return [[(c.arg, False)]]
         if isinstance(c, Compare):
+            if c.op == "!=":          # a negated equality: one side or the other
+                return [[Compare("<", c.left, c.right)], [Compare(">", c.left, c.right)]]
             return [[c]]
         if isinstance(c, And):
             out: list[list[Literal]] = [[]]
@@ -134,6 +136,49 @@ def dnf(cond: Condition) -> list[list[Literal]]:
             return [d for part in c.args for d in walk(part)]
         raise UnsupportedError(f"the condition {c} is not supported")
     return walk(push_negation(cond))
+
+
+def exclusive_dnf(cond: Condition) -> list[list[Literal]]:
+    """A DNF of ``cond`` whose disjuncts exclude each other. The first disjunct
+    D1 = l1 and l2 ... is kept; each later one is taken only where D1 fails,
+    split by the first literal of D1 that fails: (not l1) and ..., l1 and
+    (not l2) and ..., and so on, recursively."""
+    def split(forms: list[list[Literal]]) -> list[list[Literal]]:
+        if not forms:
+            return []
+        first, rest = forms[0], forms[1:]
+        out = [first]
+        for i, lit in enumerate(first):
+            for negation in dnf(push_negation(_condition(lit), True)):
+                branch = first[:i] + negation
+                out += split([c for c in (_conjoin(branch, d) for d in rest) if c is not None])
+        if len(out) > MAX_DISJUNCTS:
+            raise UnsupportedError(f"the condition {cond} has too many disjuncts")
+        return out
+    return split(dnf(cond))
+
+
+def _condition(lit: Literal) -> Condition:
+    if isinstance(lit, Compare):
+        return lit
+    atom, positive = lit
+    return atom if positive else Not(atom)
+
+
+def _conjoin(a: list[Literal], b: list[Literal]) -> list[Literal] | None:
+    """The conjunction of two lists of literals; None when it has a Boolean
+    literal and its negation, or a comparison and its negation."""
+    out = list(a)
+    for lit in b:
+        if lit not in out:
+            out.append(lit)
+    for lit in out:
+        if isinstance(lit, Compare):
+            if Compare(NEGATED[lit.op], lit.left, lit.right) in out:
+                return None
+        elif (lit[0], not lit[1]) in out:
+            return None
+    return out
 
 
 class ConditionFacts:
@@ -226,17 +271,25 @@ class ConditionFacts:
                     self.lines.append(f"{'pos' if positive else 'neg'}({ident},{k},{self.atom(atom)}).")
         return ident
 
-    def must(self, term: str, cond: Condition) -> bool:
-        """Facts for the condition of a process or event ``term``: its Boolean part
-        ``must(X,C)`` and its half-spaces ``numcond(X,J,L,Lc)`` and
+    @staticmethod
+    def pieces(term: str, cond: Condition) -> list[tuple[str, list[Literal]]]:
+        """The parts a process or event ``term`` acts as, each with a conjunctive
+        condition (its literals): itself, or where its condition is a
+        disjunction, one part ``piece(term,K)`` per disjunct of an exclusive
+        DNF; at most one part holds at any time, so together they are active,
+        or fire, exactly when the original would."""
+        forms = exclusive_dnf(cond)
+        if len(forms) == 1:
+            return [(term, forms[0])]
+        return [(f"piece({term},{k})", form) for k, form in enumerate(forms, 1)]
+
+    def must(self, term: str, literals: list[Literal]) -> bool:
+        """Facts for the conjunctive condition of a process or event ``term``: its
+        Boolean part ``must(X,C)`` and its half-spaces ``numcond(X,J,L,Lc)`` and
         ``falsifier(X,J,L,Lc)``. False when the condition can never hold."""
-        forms = dnf(cond)
-        if len(forms) != 1:
-            raise UnsupportedError(f"the condition {cond} of ({term}) is a disjunction; "
-                                   "processes and events need conjunctive conditions")
         booleans: list[tuple[Atom, bool]] = []
         halves: list[Switch] = []
-        for lit in forms[0]:
+        for lit in literals:
             if isinstance(lit, Compare):
                 found = switches(lit, self.slack, self.margin)
                 if found is False:

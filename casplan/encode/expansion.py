@@ -53,8 +53,9 @@ def refinement(encoding: Encoding, answer, report, count: int) -> Refinement:
     approximate = _approximate_steps(encoding, answer)
     if point is not None and not (point[0] in approximate and _near_end(point[1])):
         step, fraction, term = point
-        return Refinement("checkpoint", f"#program {part}.\ncheckpoint_must({count},{term},"
-                                        f"{rational(fraction)}).\n",
+        facts = "".join(f"checkpoint_must({count},{t},{rational(fraction)}).\n"
+                        for t in encoding.pieces.get(term, (term,)))
+        return Refinement("checkpoint", f"#program {part}.\n{facts}",
                           [(part, []), ("expansion", [count, step])],
                           f"{term} at {fraction} of step {step}")
     if approximate:

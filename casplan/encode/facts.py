@@ -8,15 +8,17 @@ from __future__ import annotations
 
 import os
 from fractions import Fraction
+from math import lcm
 
 from ..errors import UnsupportedError
 from ..record import field, record
 from ..task.expr import Fluent, linear_form, uses_duration
 from ..task.model import DurativeAction, Effect, Task
+from .cascades import refiring
 from .conditions import ConditionFacts, Linear
 from .flows import FlowModel, encode_flows
 from .interference import mutex_pairs
-from .names import Names, rational
+from .names import INT_LIMIT, Names, rational
 from .symmetry import interchangeable
 from .variants import landmarks, tracked_fluents
 
@@ -54,6 +56,8 @@ class Encoding:
     conditions: ConditionFacts
     flows: FlowModel = field(default_factory=FlowModel)
     terms: dict[str, str] = field(default_factory=dict)   # operator name -> term
+    # a process or event with a disjunctive condition -> the terms of its parts
+    pieces: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.terms = {op.name: term for term, op in self.operators.items()}
@@ -61,6 +65,23 @@ class Encoding:
     def program(self) -> str:
         """base.lp and the facts: the whole multi-shot program."""
         return base_program() + "\n#program base.\n" + self.facts
+
+
+def constant_rate_scales(flows: FlowModel) -> dict[Fluent, int]:
+    """The fluents that only constant rates change, each with the least common
+    denominator of those rates (base.lp sums them as integers, ``net_rate``)."""
+    rates: dict[Fluent, list[Fraction]] = {}
+    changing: set[Fluent] = set()
+    for per_fluent in flows.sources.values():
+        for f, rate in per_fluent.items():
+            form = linear_form(rate)
+            if form is None or form[0]:
+                changing.add(f)
+            elif form[1] != 0:
+                rates.setdefault(f, []).append(form[1])
+    scales = {f: lcm(*(r.denominator for r in rs)) for f, rs in rates.items() if f not in changing}
+    return {f: scale for f, scale in scales.items()
+            if sum(abs(r.numerator) * scale for r in rates[f]) <= INT_LIMIT}
 
 
 def encode(task: Task, options: Options = Options()) -> Encoding:
@@ -85,6 +106,7 @@ class _FactWriter:
         self.effects = 0
         self.operators: dict[str, object] = {}
         self.sources: dict[str, tuple] = {}   # term -> rates, of durative actions and processes
+        self.pieces: dict[str, tuple[str, ...]] = {}   # process or event term -> its parts' terms
 
     def run(self) -> Encoding:
         task = self.task
@@ -140,24 +162,28 @@ class _FactWriter:
 
         out.append("% processes")
         for p in task.processes:
-            term = self.names.ground(p.name)
-            if self.conds.must(term, p.precondition):
-                out.append(f"process({term}).")
-                self.sources[term] = p.rates
+            for term, literals in self.parts(p):
+                if self.conds.must(term, literals):
+                    out.append(f"process({term}).")
+                    self.sources[term] = p.rates
 
         out.append("% continuous change: contributions of sources to fluents")
         flows = encode_flows(self.sources, task.fluent_class, self.tracked, fluent)
         out.extend(flows.lines)
+        out.extend(f"rate_scale({fluent(f)},{scale})." for f, scale in constant_rate_scales(flows).items())
         if flows.nonlinear:
             out.append("eager.")
 
-        out.append("% events")
+        out.append("% events (refires: one that would fire again at the same instant)")
+        refires = {id(e) for e in refiring(task, self.options.slack)}
         for e in task.events:
-            term = self.names.ground(e.name)
-            if self.conds.must(term, e.precondition):
-                out.append(f"event({term}).")
-                self.effect(term, e.effect)
-                happenings[term] = (e.precondition, e.effect)
+            for term, literals in self.parts(e):
+                if self.conds.must(term, literals):
+                    out.append(f"event({term}).")
+                    if id(e) in refires:
+                        out.append(f"refires({term}).")
+                    self.effect(term, e.effect)
+                    happenings[term] = (e.precondition, e.effect)
 
         out.append("% timed initial literals")
         for k, til in enumerate(sorted(task.timed_literals, key=lambda t: t.time)):
@@ -182,9 +208,19 @@ class _FactWriter:
                        for op in landmarks(task) for t in [self.names.ground(op.name)])
         facts = "\n".join(self.lines) + "\n% conditions and linear constraints\n" + \
             "\n".join(self.conds.take_new()) + "\n"
-        return Encoding(task, self.options, facts, self.operators, self.conds, flows)
+        return Encoding(task, self.options, facts, self.operators, self.conds, flows,
+                        pieces=self.pieces)
 
     # ------------------------------------------------------------------ parts
+
+    def parts(self, op) -> list[tuple[str, list]]:
+        """The terms a process or event is encoded as, with their conjunctive
+        conditions (ConditionFacts.pieces); several are noted in ``pieces``."""
+        term = self.names.ground(op.name)
+        found = self.conds.pieces(term, op.precondition)
+        if len(found) > 1:
+            self.pieces[term] = tuple(t for t, _ in found)
+        return found
 
     def require(self, pred: str, term: str, cond) -> bool:
         """``pred(term,C)`` for a required condition; False if it never holds."""

@@ -53,8 +53,8 @@ class NonlinearTheory:
         self.cache: dict = {}
         self.values: dict[str, Fraction] | None = None  # the solution of the last accepted check
         self.deadline: float | None = None      # perf_counter time at which to give up
-        self.stats = {"checks": 0, "nogoods": 0, "z3 calls": 0, "unknown": 0,
-                      "numeric failures": 0, "time": 0.0}
+        self.stats = {"checks": 0, "nogoods": 0, "temporary nogoods": 0, "z3 calls": 0,
+                      "unknown": 0, "numeric failures": 0, "time": 0.0}
         self._seen: set[int] = set()
         self._known: set[clingo.Symbol] = set()
 
@@ -108,7 +108,9 @@ class NonlinearTheory:
                          for lit in reasons[i]})
         # a conflict that was not proven, or involves a discretised flow (so it
         # holds at this resolution only), is forgotten after this search
-        if control.add_clause(nogood, tag=not proven or bool(conflict & approximate)):
+        temporary = not proven or bool(conflict & approximate)
+        self.stats["temporary nogoods"] += temporary
+        if control.add_clause(nogood, tag=temporary):
             control.propagate()
 
     # ------------------------------------------------------------ solving
@@ -148,7 +150,10 @@ class NonlinearTheory:
             timeout = min(timeout, int(1000 * (self.deadline - time.perf_counter())))
         outcome, found = solve(residual.constraints, timeout)
         if outcome == "sat":
-            self.values = residual.values(found)
+            # Z3's models lie on the bounds (a fuel level of exactly 0 at the
+            # bottom of its curve), which the validator's floats can tip over;
+            # from there the numerical method finds one inside by its margin
+            self.values = residual.values(numeric(residual.constraints, found, margin) or found)
             return None, True
         if outcome == "unknown":                 # give up on this assignment
             self.stats["unknown"] += 1

@@ -8,8 +8,8 @@ variables that the residual's kept equalities define (sub-step states,
 auxiliary quotients, contributions) are computed forward from the others
 ("shooting"), which are mostly the end times of the steps, and a damped
 Gauss-Newton method (Levenberg-Marquardt, with a finite-difference Jacobian)
-moves those free variables until every other constraint holds to within
-1e-9 (far below the validator's slack of 1e-4). Inequalities are aimed at
+moves those free variables until every equality holds to within 1e-9 (far
+below the validator's slack of 1e-4) and every inequality holds. Inequalities are aimed at
 with a margin relative to their bound: one-sided residuals that are just met
 have no gradient, so the method stalls between them; and a discretised flow
 that ends on a bound has no room left for its error (the caller passes a
@@ -68,7 +68,7 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
         return None
     damping = 1e-3
     for _ in range(ITERATIONS):
-        if max(map(abs, residuals(x, aim=False) or [1.0]), default=0.0) <= TOLERANCE:
+        if max(map(abs, r), default=0.0) <= TOLERANCE:
             break
         jacobian = []
         for j in range(len(x)):
@@ -90,7 +90,12 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
             damping *= 8
         else:
             break
-    if max(map(abs, residuals(x, aim=False) or [1.0]), default=0.0) > TOLERANCE:
+    # equalities within the tolerance, inequalities with no violation at all:
+    # a bound missed by 1e-10 at the bottom of a fuel curve is a root that the
+    # validator finds, at the same checkpoint after every expansion
+    final = residuals(x, aim=False)
+    if final is None or any(abs(v) > TOLERANCE if op == EQ else v != 0.0
+                            for v, (_, op, _) in zip(final, checks)):
         return None
     env = x + [0.0] * len(steps)
     for i, f in steps:

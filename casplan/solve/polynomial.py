@@ -80,8 +80,8 @@ def mul(p: Poly, q: Poly) -> Poly:
 
 
 def power(p: Poly, n: int) -> Poly:
-    out = constant(1)
-    for _ in range(n):
+    out = p if n else constant(1)
+    for _ in range(n - 1):
         out = mul(out, p)
     return out
 
@@ -101,12 +101,22 @@ def substitute(p: Poly, x: str, q: Poly) -> Poly:
     for m, c in p.items():
         n = next((k for y, k in m if y == x), 0)
         if not n:
-            _accumulate(out, {m: c})
+            v = out.get(m, 0) + c
+            if v:
+                out[m] = v
+            else:
+                out.pop(m, None)
             continue
         if n not in powers:
             powers[n] = power(q, n)
         rest = tuple(item for item in m if item[0] != x)
-        _accumulate(out, mul({rest: c}, powers[n]))
+        for m2, c2 in powers[n].items():
+            mono = _mono_mul(rest, m2)
+            v = out.get(mono, 0) + c * c2
+            if v:
+                out[mono] = v
+            else:
+                out.pop(mono, None)
     return out
 
 

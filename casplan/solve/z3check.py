@@ -1,10 +1,10 @@
 """Z3's non-linear real arithmetic on the residual of a constraint system.
 
-Each residual constraint is asserted with an indicator of its own, so that an
-unsatisfiable residual comes back with an unsat core: the union of the
-reasons of the constraints in it is what the nogood forbids. The solver is
-``QF_NRA`` (nlsat), which, unlike Z3's default, decides these problems
-reliably and keeps the indicators for cores. The constraints are parsed from
+An unsatisfiable residual is asked again with an indicator for each
+constraint, for an unsat core: the union of the reasons of the constraints in
+it is what the nogood forbids. The solver is ``QF_NRA`` (nlsat), which,
+unlike Z3's default, decides these problems reliably and keeps the indicators
+for cores. The constraints are parsed from
 SMT-LIB text: building large polynomials through Z3's Python objects costs
 more than solving them.
 """
@@ -19,33 +19,66 @@ from .polynomial import Poly
 from .system import EQ, LE, pivot_order
 
 
+CORE_TIMEOUT_MS = 250
+
+
 def solve(constraints: list[tuple[Poly, str, int, str | None]], timeout_ms: int):
     """('sat', values of the variables), or ('unsat' | 'unknown', reasons)."""
-    solver = z3.SolverFor("QF_NRA")
-    solver.set("timeout", max(1, timeout_ms))
+    every = 0
+    for _, _, reasons, _ in constraints:
+        every |= reasons
+    constraints = _distinct(constraints)
     # nlsat's time depends on the order of the variables: times first, as
     # the steps follow each other, then the values that follow from them
     names = sorted(set().union(*(P.variables(p) for p, *_ in constraints)), key=pivot_order)
     lines = [f"(declare-fun |{x}| () Real)" for x in names]
-    every = 0
-    for k, (p, op, reasons, _) in enumerate(constraints):
-        every |= reasons
+    for p, op, _, _ in constraints:
         relation = "=" if op == EQ else "<=" if op == LE else ">="
         lines.append(f"(assert ({relation} {_smt(p)} 0))")
-    for k, formula in enumerate(z3.parse_smt2_string("\n".join(lines))):
-        solver.assert_and_track(formula, z3.Bool(f"c{k}"))
+    formulas = z3.parse_smt2_string("\n".join(lines))
+    solver = z3.SolverFor("QF_NRA")
+    solver.set("timeout", max(1, timeout_ms))
+    solver.add(formulas)
     outcome = solver.check()
     if outcome == z3.sat:
         model = solver.model()
         wanted = set(names)
         values = {d.name(): _fraction(model[d]) for d in model.decls() if d.name() in wanted}
         return "sat", {x: values.get(x, Fraction(0)) for x in names}
-    if outcome == z3.unsat:
-        reasons = 0
-        for name in solver.unsat_core():
-            reasons |= constraints[int(str(name)[1:])][2]
-        return "unsat", reasons
-    return "unknown", every
+    if outcome != z3.unsat:
+        return "unknown", every
+    return "unsat", _core(formulas, constraints, min(timeout_ms, CORE_TIMEOUT_MS))
+
+
+def _distinct(constraints):
+    """Each constraint once (the same bound holds in every step of an action),
+    with its fewest reasons: nlsat took seconds, or gave up, on systems that
+    it decides in milliseconds without their duplicates."""
+    kept: dict[tuple, tuple] = {}
+    for c in constraints:
+        key = (frozenset(c[0].items()), c[1])
+        if key not in kept or c[2].bit_count() < kept[key][2].bit_count():
+            kept[key] = c
+    return list(kept.values())
+
+
+def _core(formulas, constraints, timeout_ms: int) -> int:
+    """The reasons of an unsat core of a system known to be unsatisfiable, or
+    of all of it. The verdict comes without indicators first: with one per
+    constraint, nlsat gave up after seconds on systems of 4 variables that it
+    refutes in 10 ms without them, so the core gets a short budget of its own."""
+    solver = z3.SolverFor("QF_NRA")
+    solver.set("timeout", max(1, timeout_ms))
+    for k, formula in enumerate(formulas):
+        solver.assert_and_track(formula, z3.Bool(f"c{k}"))
+    reasons = 0
+    if solver.check() != z3.unsat:
+        for _, _, why, _ in constraints:
+            reasons |= why
+        return reasons
+    for name in solver.unsat_core():
+        reasons |= constraints[int(str(name)[1:])][2]
+    return reasons
 
 
 def _smt(p: Poly) -> str:
