@@ -6,11 +6,16 @@ import re
 
 import pytest
 
+from fractions import Fraction
+
 from casplan.encode.facts import Options, encode
+from casplan.solve import numeric, z3check
+from casplan.solve import polynomial as P
+from casplan.solve.system import EQ, GE, LE, System
 from casplan.planner import PlannerOptions, plan
 from casplan.task import load_task
 from tests.corpus import BENCHMARKS
-from tests.test_planner_linear import assert_valid, solve
+from tests.test_planner_linear import assert_valid, casplan, solve
 
 DIP_DOMAIN = """(define (domain dip)
 (:requirements :fluents :durative-actions :time :negative-preconditions)
@@ -109,9 +114,56 @@ def test_discretised_flow_where_the_rate_depends_on_its_own_fluent(tmp_path):
     ("car-linear", "p10"), ("generator-nonlinear", "p01"), ("car-linear-enhsp", "p01"),
     ("generator-torricelli", "p01"), ("generator-nonlinear-rate", "p01"),
     ("generator-nonlinear-enhsp", "p07"), ("descent", "p01"),
+    ("solar-rover-nonlinear", "p01"),      # charging E' = 0.0025 E^2 from a timed literal on
+    ("generator-nonlinear-rate", "p08"),
 ])
 def test_plans_are_valid(folder, problem):
     assert_valid(*solve(folder, problem))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("problem", ["p06", "p07"])
+def test_generator_with_a_rising_refuel_rate(problem):
+    """Every tank must be nearly emptied and the fuel dips inside steps: many
+    Z3 refutations and expansions at checkpoints (5-15 s)."""
+    assert_valid(*solve("generator-nonlinear-rate", problem))
+
+
+def test_opposite_bounds_become_an_equality():
+    """t <= 50 and t >= 50 (a step pinned by a timed literal) eliminate t
+    exactly, with the reasons of both, so that no solver sees it."""
+    system = System()
+    system.add(P.linear({"t": Fraction(1)}, Fraction(-50)), LE, 1)
+    system.add(P.linear({"t": Fraction(1)}, Fraction(-50)), GE, 2)
+    system.add(P.add(P.mul(P.variable("t"), P.variable("u")), P.constant(-100)), EQ, 4)
+    residual = system.reduce()
+    assert residual.definitions["t"] == P.constant(50)
+    assert residual.definitions["u"] == P.constant(2) and residual.constraints == []
+
+
+def test_z3_core_of_a_system_with_duplicates():
+    """The same bound from two atoms is asked once, and the core names the
+    constraints that conflict, not the whole system."""
+    x, y = P.variable("x"), P.variable("y")
+    square = P.add(P.mul(x, x), P.constant(-4))                   # x^2 >= 4
+    constraints = [(square, GE, 1, None), (square, GE, 2, None),
+                   (P.add(x, P.constant(-1)), LE, 4, None),          # x <= 1
+                   (P.add(x, P.constant(1)), GE, 8, None),           # x >= -1
+                   (P.add(P.mul(y, y), P.constant(-1)), GE, 16, None)]
+    outcome, reasons = z3check.solve(constraints, 5000)
+    assert outcome == "unsat" and reasons & 12 == 12 and reasons & 16 == 0
+    assert bin(reasons & 3).count("1") == 1
+
+
+def test_numeric_solution_is_strictly_inside_its_bounds():
+    """Inequalities hold without any violation (a fuel level of -1e-10 at the
+    bottom of its curve is a root the validator finds); y = x^2 is computed
+    forward from x."""
+    x, y = P.variable("x"), P.variable("y")
+    constraints = [(P.add(y, P.mul(x, x), Fraction(-1)), EQ, 1, "y"),
+                   (P.add(y, P.constant(-2)), GE, 2, None), (P.add(y, P.constant(-3)), LE, 4, None)]
+    found = numeric.solve(constraints, {"x": Fraction(1)})
+    assert found is not None and 2 <= float(found["x"]) ** 2 <= 3
 
 
 def test_generator_events_with_ptime_initialised(tmp_path):
@@ -125,14 +177,31 @@ def test_generator_events_with_ptime_initialised(tmp_path):
     assert_valid(task, plan(task, PlannerOptions(time_limit=60)))
 
 
-@pytest.mark.parametrize("folder", ["generator-events", "car-linear-patty", "linear-race"])
+@pytest.mark.parametrize("folder", ["generator-events", "car-linear-patty", "linear-race",
+                                    "generator-nonlinear-enhsp"])
 def test_folders_without_a_plan_under_val_semantics(folder):
     """generator-events reads (ptime ?t), which its problems never initialise;
     in car-linear-patty and linear-race, VAL's slack makes (< (a) 0) true at
     a = 0, so the idle event fires when the engine starts and, its effect
-    keeping its condition true, would fire twice."""
+    keeping its condition true, would fire twice; in generator-nonlinear-enhsp
+    p01-p06 the goal (generator_running = 1000) is reached only while waiting
+    after the last action: every tank is needed before that, and turn_on
+    happens once."""
     task, result = solve(folder, "p01", max_steps=6)
     assert result.status == "bound"
+
+
+def test_stats_say_what_was_exact_and_what_the_theory_learned():
+    folder = BENCHMARKS / "generator-nonlinear"
+    done = casplan("plan", folder / "domain.pddl", folder / "p02.pddl", "--stats")
+    assert done.returncode == 0
+    lines = [line for line in done.stderr.splitlines() if line.startswith("casplan: ")]
+    assert any(line.startswith("casplan: contributions: polynomial (exact)") for line in lines)
+    assert any(re.match(r"casplan: refinements: \d+ expansions at checkpoints, \d+ finer "
+                        r"discretisations, \d+ candidates forbidden", line) for line in lines)
+    assert any(re.match(r"casplan: non-linear theory: \d+ checks, \d+ nogoods learned \(\d+ of "
+                        r"them unproven", line) for line in lines)
+    assert "casplan: plan flows: exact" in lines
 
 
 @pytest.mark.slow

@@ -22,13 +22,19 @@
 % the external atom query(T) while T is the horizon.
 
 #program base.
+% An equality on a single variable is written as two inequalities throughout:
+% clingo-lpx 1.3 can lose a bound that fixes a variable (=) on backtracking
+% when that variable has other bounds (measured: a wrong "no plan" on
+% generator-linear-enhsp, correct with the split form).
 #show occurs/2.
 #show active/2.
 #show inflow/2.
 
 holds(F,0) :- init(F).
-&sum{ v_initial(N,0) } = P/Q :- init_value(N,P,Q).
-&sum{ tstart(0) } = 0.
+&sum{ v_initial(N,0) } <= P/Q :- init_value(N,P,Q).
+&sum{ v_initial(N,0) } >= P/Q :- init_value(N,P,Q).
+&sum{ tstart(0) } <= 0.
+&sum{ tstart(0) } >= 0.
 pending(K,0) :- til(K,_,_).
 undefined(N,0) :- uninitialised(N).
 % Switched on only to explain a failure (casplan/planner.py): may the plan end
@@ -67,13 +73,16 @@ need(L,W,t) :- chosen(C,K,W,t), num(C,K,L).
 :- need(L,W,t), coef(L,N,_,_), at(W,t,I), undefined(N,I).
 
 % A linear constraint lin(L,Op,R,S) is  sum{ P/Q*N : coef(L,N,P,Q) } Op R/S  over
-% the numeric variables of its position.
-term(L,initial,t,v_initial(N,t),P,Q) :- need(L,initial,t), coef(L,N,P,Q).
-term(L,final,t,v_final(N,t),P,Q) :- need(L,final,t), coef(L,N,P,Q).
-term(L,next,t,v_initial(N,J),P,Q) :- need(L,next,t), coef(L,N,P,Q), J = t+1.
-&sum{ P/Q*X : term(L,W,t,X,P,Q) } <= R/S :- need(L,W,t), lin(L,le,R,S).
-&sum{ P/Q*X : term(L,W,t,X,P,Q) } >= R/S :- need(L,W,t), lin(L,ge,R,S).
-&sum{ P/Q*X : term(L,W,t,X,P,Q) } =  R/S :- need(L,W,t), lin(L,eq,R,S).
+% the numeric variables of its position (var_at). The conditions of the sum's
+% elements are facts: clingo-lpx gives an element with any other condition an
+% auxiliary variable and an extra row in its tableau.
+var_at(initial,t,N,v_initial(N,t)) :- numeric(N).
+var_at(final,t,N,v_final(N,t)) :- numeric(N).
+var_at(next,t,N,v_initial(N,J)) :- numeric(N), J = t+1.
+&sum{ P/Q*X : coef(L,N,P,Q), var_at(W,t,N,X) } <= R/S :- need(L,W,t), lin(L,le,R,S).
+&sum{ P/Q*X : coef(L,N,P,Q), var_at(W,t,N,X) } >= R/S :- need(L,W,t), lin(L,ge,R,S).
+&sum{ P/Q*X : coef(L,N,P,Q), var_at(W,t,N,X) } <= R/S :- need(L,W,t), lin(L,eq,R,S).
+&sum{ P/Q*X : coef(L,N,P,Q), var_at(W,t,N,X) } >= R/S :- need(L,W,t), lin(L,eq,R,S).
 
 % ------------------------------------------------------------------ planning module
 { occurs(A,t) } :- action(A).
@@ -135,7 +144,8 @@ need(Lc,final,t) :- triggered(E,J,t), falsifier(E,J,_,Lc).
 % ------------------------------------------------------------------ timed initial literals
 { occurs(til(K),t) } :- pending(K,t).
 pending(K,J) :- pending(K,t), not occurs(til(K),t), J = t+1.
-&sum{ tend(t) } = P/Q :- occurs(til(K),t), til(K,P,Q).
+&sum{ tend(t) } <= P/Q :- occurs(til(K),t), til(K,P,Q).
+&sum{ tend(t) } >= P/Q :- occurs(til(K),t), til(K,P,Q).
 &sum{ tend(t) } <= P/Q :- pending(K,t), til(K,P,Q).
 
 % ------------------------------------------------------------------ invariants
@@ -167,7 +177,9 @@ assigned(N,t) :- occurs(H,t), effect(H,N,X), not effect_coef(X,N,_,_).
 :- occurs(H,t), effect(H,_,X), effect_coef(X,N,_,_), undefined(N,t).
 &sum{ v_initial(N,J); -v_final(N,t) } = 0 :- numeric(N), not written(N,t), J = t+1.
 &sum{ v_initial(N,J); -P/Q*v_final(M,t) : effect_coef(X,M,P,Q) } = R/S :-
-    occurs(H,t), effect(H,N,X), effect_const(X,R,S), J = t+1.
+    occurs(H,t), effect(H,N,X), effect_const(X,R,S), effect_coef(X,_,_,_), J = t+1.
+&sum{ v_initial(N,J) } <= R/S :- occurs(H,t), effect(H,N,X), effect_const(X,R,S), not effect_coef(X,_,_,_), J = t+1.
+&sum{ v_initial(N,J) } >= R/S :- occurs(H,t), effect(H,N,X), effect_const(X,R,S), not effect_coef(X,_,_,_), J = t+1.
 
 % Continuous change: each active source S adds its contribution over the step
 % (casplan/encode/flows.py says which kind each is); a fluent no active source
@@ -189,7 +201,8 @@ ab(N,t) :- active(S,t), changes(S,N).
 net_rate(N,t,K) :- ab(N,t), rate_scale(N,L), K = #sum{ P*L/Q,S : active(S,t), rate(S,N,P,Q) }.
 &sum{ v_final(N,t); -v_initial(N,t); -K/L*tend(t); K/L*tstart(t) } = 0 :- net_rate(N,t,K), rate_scale(N,L).
 &sum{ v_final(N,t); -v_initial(N,t); -v(contrib(N,S),t) : changes(S,N) } = 0 :- ab(N,t), not rate_scale(N,_).
-&sum{ v(contrib(N,S),t) } = 0 :- ab(N,t), changes(S,N), not active(S,t), not rate_scale(N,_).
+&sum{ v(contrib(N,S),t) } <= 0 :- ab(N,t), changes(S,N), not active(S,t), not rate_scale(N,_).
+&sum{ v(contrib(N,S),t) } >= 0 :- ab(N,t), changes(S,N), not active(S,t), not rate_scale(N,_).
 &sum{ v(contrib(N,S),t); -P/Q*tend(t); P/Q*tstart(t) } = 0 :- active(S,t), rate(S,N,P,Q), not rate_scale(N,_).
 factor(S,N,t,K) :- active(S,t), lrate(S,N,_),
     K = #sum{ C,const : lrate_const(S,N,C); C*V,M : lrate_coef(S,N,M,C), val(M,t,V) }.
@@ -225,7 +238,8 @@ settled(t) :- idle(t), settled(T0), T0 = t-1.
 val(N,J,V) :- val(N,t,V), not written(N,t), J = t+1.
 val(N,J,V) :- occurs(H,t), set(H,N,V), J = t+1.
 val(N,J,V+C) :- occurs(H,t), change(H,N,C), val(N,t,V), J = t+1.
-&sum{ v_initial(N,t) } = V/D :- val(N,t,V), scale(N,D).
+&sum{ v_initial(N,t) } <= V/D :- val(N,t,V), scale(N,D).
+&sum{ v_initial(N,t) } >= V/D :- val(N,t,V), scale(N,D).
 :- need(L,W,t), test(L,N,le,B), at(W,t,I), val(N,I,V), V > B.
 :- need(L,W,t), test(L,N,ge,B), at(W,t,I), val(N,I,V), V < B.
 :- need(L,W,t), test(L,N,eq,B), at(W,t,I), val(N,I,V), V != B.
@@ -302,4 +316,5 @@ constant_rate(S,N) :- lrate(S,N,_).
 inflow_at(X,x,i,P,Q) :- at_contrib(N,S,x), flow(S,N,X), inflow(X,i), fraction(x,P,Q).
 &sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } <= R/S :- need_at(L,x), lin(L,le,R,S).
 &sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } >= R/S :- need_at(L,x), lin(L,ge,R,S).
-&sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } =  R/S :- need_at(L,x), lin(L,eq,R,S).
+&sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } <= R/S :- need_at(L,x), lin(L,eq,R,S).
+&sum{ P/Q*v_at(N,x) : coef(L,N,P,Q) } >= R/S :- need_at(L,x), lin(L,eq,R,S).

@@ -4,14 +4,15 @@ Ground names become readable terms (``refuel gen tank1`` -> ``refuel(gen,tank1)`
 a name that is not a valid clingo identifier is mangled, and a quoted string is
 used where mangling would make two names meet. Rationals are written as two
 integers ``P,Q`` (clingo has no rationals; clingo-lpx reads the theory term
-``P/Q`` exactly), so every constant must fit clingo's 32-bit integers.
+``P/Q`` exactly). An integer beyond clingo's 32 bits (24000.00001 is
+2400000001/100000) is written as a decimal string, which clingo-lpx reads as
+a number too; the encoding does ASP arithmetic only on small integers.
 """
 from __future__ import annotations
 
 import re
 from fractions import Fraction
 
-from ..errors import UnsupportedError
 
 _INVALID = re.compile(r"[^a-z0-9_]")
 _RESERVED = {"not"}
@@ -49,9 +50,13 @@ class Names:
         return self.term(schema, tuple(args))
 
 
+def integer(value: int) -> str:
+    """An integer as a clingo term: a number, or a decimal string where it does
+    not fit clingo's 32-bit integers."""
+    return str(value) if abs(value) <= INT_LIMIT else f'"{value}"'
+
+
 def rational(value: Fraction) -> str:
     """``P,Q`` for the fact arguments of a rational constant."""
     value = Fraction(value)
-    if abs(value.numerator) > INT_LIMIT or value.denominator > INT_LIMIT:
-        raise UnsupportedError(f"the constant {float(value)} is too large for clingo's integers")
-    return f"{value.numerator},{value.denominator}"
+    return f"{integer(value.numerator)},{integer(value.denominator)}"

@@ -24,6 +24,7 @@ from fractions import Fraction
 import clingo
 
 from ..encode.flows import FlowModel
+from ..encode.names import integer
 from . import polynomial as P
 from .polynomial import Poly
 from .system import EQ, Residual, System
@@ -206,16 +207,19 @@ def _solve_linear(constraints) -> dict[str, Fraction] | None:
     from .ezcsp import solve_linear_system
     lines = []
     for p, op, *_ in constraints:
-        terms = [f"{c.numerator}/{c.denominator}*{m[0][0]}" for m, c in p.items() if m]
+        terms = [f"{integer(c.numerator)}/{integer(c.denominator)}*{m[0][0]}" for m, c in p.items() if m]
         k = -p.get(P.ONE, Fraction(0))
-        lines.append(f"&sum{{ {'; '.join(terms)} }} {op} {k.numerator}/{k.denominator}.")
+        lines.append(f"&sum{{ {'; '.join(terms)} }} {op} {integer(k.numerator)}/{integer(k.denominator)}.")
     return solve_linear_system(lines)
 
 
 def _number(term: clingo.TheoryTerm) -> Fraction:
-    """The value of a constant theory term (``3``, ``-3``, ``P/Q``, ``-P/Q``)."""
+    """The value of a constant theory term (``3``, ``-3``, ``P/Q``, ``-P/Q``; an
+    integer may be a decimal string, casplan/encode/names.py)."""
     if term.type == clingo.TheoryTermType.Number:
         return Fraction(term.number)
+    if term.type == clingo.TheoryTermType.Symbol and term.name.startswith('"'):
+        return Fraction(term.name[1:-1])
     args = [_number(a) for a in term.arguments]
     if term.name == "-":
         return -args[0] if len(args) == 1 else args[0] - args[1]

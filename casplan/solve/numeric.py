@@ -62,13 +62,24 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
             return None
         return out
 
+    def accepted(point: list[float]) -> bool:
+        """Equalities within the tolerance, inequalities with no violation at
+        all: a bound missed by 1e-10 at the bottom of a fuel curve is a root
+        that the validator finds, at the same checkpoint after every expansion."""
+        final = residuals(point, aim=False)
+        return final is not None and not any(abs(v) > TOLERANCE if op == EQ else v != 0.0
+                                             for v, (_, op, _) in zip(final, checks))
+
     x = [float(start.get(v, 0)) for v in free]
     r = residuals(x)
     if r is None:
         return None
     damping = 1e-3
+    # the margins give the direction; the first acceptable point is kept, the
+    # one nearest the start (a linear solution: the earliest times), which
+    # stays clear of a blow-up such as solar-rover's charging
     for _ in range(ITERATIONS):
-        if max(map(abs, r), default=0.0) <= TOLERANCE:
+        if accepted(x):
             break
         jacobian = []
         for j in range(len(x)):
@@ -90,12 +101,7 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
             damping *= 8
         else:
             break
-    # equalities within the tolerance, inequalities with no violation at all:
-    # a bound missed by 1e-10 at the bottom of a fuel curve is a root that the
-    # validator finds, at the same checkpoint after every expansion
-    final = residuals(x, aim=False)
-    if final is None or any(abs(v) > TOLERANCE if op == EQ else v != 0.0
-                            for v, (_, op, _) in zip(final, checks)):
+    if not accepted(x):
         return None
     env = x + [0.0] * len(steps)
     for i, f in steps:
@@ -149,6 +155,8 @@ def _compile(p: Poly, index: dict[str, int]):
     for mono, c in p.items():
         factors = [repr(float(c))] + [f"e[{index[x]}]" + (f"**{n}" if n > 1 else "") for x, n in mono]
         terms.append("*".join(factors))
+    if len(terms) > 200:            # a long chain of + nests too deep for the compiler
+        return eval("lambda e: sum((" + ", ".join(terms) + ",))")
     return eval("lambda e: " + (" + ".join(terms) or "0.0"))
 
 
