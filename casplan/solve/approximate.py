@@ -29,8 +29,13 @@ from . import polynomial as P
 from .polynomial import Poly
 from .system import EQ, GE, LE
 
-SUBSTEPS = 8
-LENGTH = Fraction(2)         # of a sub-step, at most
+# 16 sub-steps of at most 1 from the start (measured against 8 of at most 2,
+# each folder run whole): solar-rover's charging otherwise passes its blow-up
+# (the validator then takes 4 s to reject it), and the car with drag needs
+# this resolution anyway; descent's steps are longer and its systems larger
+# (85 s against 45 s for p01-p17), but it solves the same instances
+SUBSTEPS = 16
+LENGTH = Fraction(1)         # of a sub-step, at most
 MAX_SUBSTEPS = 128
 MARGIN = 1e-3                # relative: how far inside its bounds a discretised plan aims
 

@@ -9,8 +9,8 @@ auxiliary quotients, contributions) are computed forward from the others
 ("shooting"), which are mostly the end times of the steps, and a damped
 Gauss-Newton method (Levenberg-Marquardt, with a finite-difference Jacobian)
 moves those free variables until every equality holds to within 1e-9 (far
-below the validator's slack of 1e-4) and every inequality holds. Inequalities are aimed at
-with a margin relative to their bound: one-sided residuals that are just met
+below the validator's slack of 1e-4) and every inequality holds. Inequalities
+are aimed at with a margin relative to their bound: one-sided residuals that are just met
 have no gradient, so the method stalls between them; and a discretised flow
 that ends on a bound has no room left for its error (the caller passes a
 larger margin then). A pair of opposite inequalities counts as an equality.
@@ -75,11 +75,10 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
     if r is None:
         return None
     damping = 1e-3
-    # the margins give the direction; the first acceptable point is kept, the
-    # one nearest the start (a linear solution: the earliest times), which
-    # stays clear of a blow-up such as solar-rover's charging
+    # on to the margins: a point just on a bound (a fuel level of exactly 0
+    # where its curve has its minimum) tips over in the validator's floats
     for _ in range(ITERATIONS):
-        if accepted(x):
+        if max(map(abs, r), default=0.0) <= TOLERANCE:
             break
         jacobian = []
         for j in range(len(x)):
