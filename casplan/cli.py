@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import signal
 import sys
 
 from .errors import CasplanError
@@ -44,6 +45,15 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def _interrupted(signum, frame) -> None:
+    """Ctrl-C outside ``bench``: a KeyboardInterrupt raised inside one of clingo's
+    callbacks makes clingo print "error in SolveEventHandler::on_statistics going
+    to terminate" and exit 1, so the process ends here instead, at once.
+    (``bench`` keeps the KeyboardInterrupt: it must stop its runs first.)"""
+    print("casplan: interrupted", file=sys.stderr)
+    os._exit(130)
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     only = argv[0] if argv and argv[0] in COMMANDS else None
@@ -56,13 +66,21 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("casplan: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader of stdout has gone (``casplan check ... | head -1``): what
+        # is still buffered goes nowhere, and Python says nothing at exit
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
 
 
 def entry() -> None:
     """The ``casplan`` command: ``main``, then the process ends without the
     interpreter's teardown, which (freeing clingo's grounder and solver and
     every module) took 8 of the 80 ms a small plan takes, measured. Files are
-    closed by then; only the standard streams need flushing."""
+    closed by then; only the standard streams need flushing. Ctrl-C ends the
+    process at once too (see ``_interrupted``)."""
+    if sys.argv[1:2] != ["bench"]:
+        signal.signal(signal.SIGINT, _interrupted)
     status = main()
     for stream in (sys.stdout, sys.stderr):
         try:

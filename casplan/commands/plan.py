@@ -7,9 +7,10 @@ stderr. Exit status: 0 plan found, 1 no plan within the bound or the time
 limit, 2 bad or unsupported input."""
 from __future__ import annotations
 
-import os
 import sys
 import time
+
+from . import check_output, positive_int, positive_number
 
 HELP = "find a validated plan for DOMAIN and PROBLEM"
 
@@ -19,20 +20,21 @@ def configure(parser) -> None:
     parser.add_argument("problem", help="PDDL+ problem file")
     parser.add_argument("-o", "--output", metavar="PLAN", help="also write the plan to this file")
     bound = parser.add_mutually_exclusive_group()
-    bound.add_argument("--steps", type=int, metavar="K",
+    bound.add_argument("--steps", type=positive_int, metavar="K",
                        help="fixed mode: one horizon of K steps (plans of up to K steps)")
-    bound.add_argument("--max-steps", type=int, default=40, metavar="K",
+    bound.add_argument("--max-steps", type=positive_int, default=40, metavar="K",
                        help="cumulative mode: try 1, 1+S, ... steps up to K (default 40)")
-    parser.add_argument("--step", type=int, default=1, metavar="S",
+    parser.add_argument("--step", type=positive_int, default=1, metavar="S",
                         help="horizon increment in cumulative mode (default 1)")
-    parser.add_argument("--time-limit", type=float, metavar="SECONDS", help="give up after this long")
+    parser.add_argument("--time-limit", type=positive_number, metavar="SECONDS",
+                        help="give up after this long")
     parser.add_argument("--encoding", choices=("basic", "heur", "estim"), default=None,
                         help="encoding variant (default: the fastest measured, see bench/RESULTS.md)")
     parser.add_argument("--solver", choices=("lpx", "ezcsp"), default="lpx",
                         help="lpx: clingo with the clingo-lpx theory propagating during search "
                              "(default); ezcsp: the paper's generate-and-test (answer sets first, "
                              "then each constraint system)")
-    parser.add_argument("--tolerance", type=float, default=0.01, metavar="T",
+    parser.add_argument("--tolerance", type=positive_number, default=0.01, metavar="T",
                         help="VAL's -t: the plan is validated with it and interfering happenings "
                              "are at least T apart (default 0.01)")
     parser.add_argument("--no-symmetry", action="store_true",
@@ -42,12 +44,10 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
-    from ..errors import CasplanError
     from ..planner import DEFAULT_VARIANT, PlannerOptions, plan
     from ..task import load_task
-    if args.output and os.path.realpath(args.output) in {os.path.realpath(args.domain),
-                                                          os.path.realpath(args.problem)}:
-        raise CasplanError("refusing to overwrite an input file with the plan", args.output)
+    if args.output:
+        check_output(args.output, (args.domain, args.problem))
     started = time.perf_counter()
     task = load_task(args.domain, args.problem)
     loaded = time.perf_counter() - started
@@ -73,9 +73,7 @@ def run(args) -> int:
               file=sys.stderr)
         for line in _flow_report(result):
             print("casplan: " + line, file=sys.stderr)
-    if args.output and text is not None:
-        with open(args.output, "w", encoding="utf-8") as file:
-            file.write(text)
+    failure = _write(args.output, text) if args.output and text is not None else None
     if args.json:
         import json
         print(json.dumps(_as_json(result, text, loaded, total), indent=2))
@@ -83,7 +81,22 @@ def run(args) -> int:
         sys.stdout.write(text)
     else:
         print(f"casplan: {result.message}", file=sys.stderr)
+    if failure:
+        raise failure
     return 0 if text is not None else 1
+
+
+def _write(path: str, text: str):
+    """Write the plan to ``path`` before stdout (whose reader may be gone); a
+    failure (the disk full, the directory gone since the check) is returned, to
+    be raised once the plan is on stdout, so that the plan is not lost."""
+    from ..errors import CasplanError
+    try:
+        with open(path, "w", encoding="utf-8") as file:
+            file.write(text)
+    except OSError as error:
+        return CasplanError(f"cannot write the plan: {error.strerror or error}", path)
+    return None
 
 
 def _flow_report(result) -> list[str]:

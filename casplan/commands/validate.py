@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import json
 
+from . import positive_number
+
 HELP = "check a timed plan against DOMAIN and PROBLEM as VAL does"
 
 
@@ -13,7 +15,7 @@ def configure(parser) -> None:
     parser.add_argument("domain", help="PDDL+ domain file")
     parser.add_argument("problem", help="PDDL+ problem file")
     parser.add_argument("plan", help="plan file: lines 'TIME: (action args) [DURATION]'")
-    parser.add_argument("-t", "--tolerance", type=float, default=0.01,
+    parser.add_argument("-t", "--tolerance", type=positive_number, default=0.01,
                         help="VAL's -t: snaps closer than a tenth of it are one happening "
                              "(default 0.01)")
     parser.add_argument("-v", "--verbose", action="store_true",

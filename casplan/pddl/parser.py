@@ -140,7 +140,13 @@ def _sections(form: SList, kind: str) -> tuple[str, list[SList]]:
         raise _error(f"expected '(define ...)', found {_found(form[0] if len(form) else form)}", form)
     if len(form) < 2 or not isinstance(form[1], SList) or _head(form[1]) != kind:
         found = form[1] if len(form) > 1 else form
-        raise _error(f"expected '({kind} <name>)' after 'define', found {_found(found)}", found)
+        other = {"domain": "problem", "problem": "domain"}[kind]
+        hint = ""
+        if isinstance(found, SList) and _head(found) == other:
+            hint = (f": this is a {other} file, where the {kind} file was expected "
+                    "(the domain comes first, then the problem)")
+        raise _error(f"expected '({kind} <name>)' after 'define', found {_found(found)}{hint}",
+                     found)
     header = form[1]
     _check_args(header, kind, 1)
     name = _name(header[1], f"a {kind} name")

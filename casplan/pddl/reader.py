@@ -61,6 +61,10 @@ Node = Union[Sym, SList]
 
 _TOKEN = re.compile(r"\s+|;[^\n]*|\(|\)|[^\s();]+")
 
+# Real domains nest a few dozen lists deep; the parser and the grounder recurse
+# once per level, and past a few hundred levels Python's stack would overflow.
+MAX_DEPTH = 200
+
 
 @record(frozen=True, slots=True)
 class Document:
@@ -111,6 +115,9 @@ def _read_list(tokens: list[Sym], i: int) -> tuple[SList, int]:
         tok = tokens[i]
         i += 1
         if tok.text == "(":
+            if len(stack) == MAX_DEPTH:
+                raise CasplanError(f"lists nested more than {MAX_DEPTH} deep: casplan reads "
+                                   f"no deeper", tok.where)
             stack.append((tok, []))
         elif tok.text == ")":
             opener, items = stack.pop()
@@ -149,11 +156,34 @@ def read_text(text: str, file: str) -> Document:
     return Document(form, tuple(trailing))
 
 
+def read_source(path: str, what: str = "file") -> str:
+    """The text of the file at ``path`` (``what`` names it in errors): a
+    missing, unreadable or binary file is a CasplanError at ``path``; a UTF-8
+    byte-order mark is dropped; a file that is not UTF-8 is read as Latin-1,
+    with a warning at its first such byte."""
+    try:
+        with open(path, "rb") as file:
+            data = file.read()
+    except OSError as exc:
+        raise CasplanError(f"cannot read {what}: {exc.strerror or exc}", str(path)) from None
+    if b"\0" in data:
+        line, col = _byte_position(data, data.index(b"\0"))
+        raise CasplanError("binary file (a NUL byte here): expected text", f"{path}:{line}:{col}")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line, col = _byte_position(data, exc.start)
+        warn(f"not UTF-8 (byte 0x{data[exc.start]:02x}): the file is read as Latin-1",
+             f"{path}:{line}:{col}")
+        return data.decode("latin-1")
+
+
+def _byte_position(data: bytes, offset: int) -> tuple[int, int]:
+    """The 1-based line and column (in bytes) of ``offset`` in ``data``."""
+    line_start = data.rfind(b"\n", 0, offset) + 1
+    return data.count(b"\n", 0, offset) + 1, offset - line_start + 1
+
+
 def read_file(path: str) -> Document:
     """Read a PDDL file; a missing or unreadable file is a CasplanError at ``path``."""
-    try:
-        with open(path, encoding="utf-8", errors="replace") as file:
-            text = file.read()
-    except OSError as exc:
-        raise CasplanError(f"cannot read file: {exc.strerror or exc}", str(path)) from None
-    return read_text(text, str(path))
+    return read_text(read_source(path), str(path))

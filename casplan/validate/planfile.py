@@ -11,11 +11,13 @@ would be validated as if it were the plan the user meant.
 """
 from __future__ import annotations
 
+import math
 import os
 import re
 from fractions import Fraction
 
-from ..errors import CasplanError
+from ..errors import CasplanError, warn
+from ..pddl.reader import read_source
 from ..plan import Plan, PlanStep
 from ..task.model import DurativeAction, Task
 
@@ -32,11 +34,9 @@ def read_plan(source: str | os.PathLike, task: Task, name: str | None = None) ->
     the location ``plan:line:col``."""
     if isinstance(source, os.PathLike) or not _looks_like_text(source):
         path = os.fspath(source)
-        try:
-            with open(path, encoding="utf-8", errors="replace") as file:
-                text = file.read()
-        except OSError as error:
-            raise CasplanError(f"cannot read the plan: {error.strerror}", str(path)) from None
+        text = read_source(path, "the plan")
+        if not text.strip():        # a planner that crashed leaves such a file
+            warn("empty plan file: it is validated as the plan of no steps", path)
         name = name or path
     else:
         text = source
@@ -60,6 +60,9 @@ def _read_step(line: str, number: int, name: str, task: Task) -> PlanStep:
     match = _STEP.fullmatch(line)
     if match is None:
         raise error(*_diagnose(line))
+    for group in ("time", "duration"):      # the simulation computes in floats too
+        if match[group] and math.isinf(float(match[group])):
+            raise error(f"the {group} {match[group]} is too large", match.start(group))
     time = Fraction(match["time"])
     if time < 0:
         raise error(f"negative time {match['time']}", match.start("time"))
@@ -92,6 +95,8 @@ def _diagnose(line: str) -> tuple[str, int]:
     indent = len(line) - len(line.lstrip())
     head = re.compile(rf"({_NUMBER})?\s*(:)?\s*(\()?").match(line, indent)
     if not head.group(1):
+        if line.lstrip().lower().startswith("(define"):
+            return "this is a PDDL file, not a plan (the plan file comes after the problem)", indent
         return f"expected 'TIME: (action args) [duration]', got '{line.strip()}'", indent
     if not head.group(2):
         return f"expected ':' after the time {head.group(1)}", head.end(1)
@@ -99,4 +104,10 @@ def _diagnose(line: str) -> tuple[str, int]:
         return "expected '(' before the action name", head.end(2)
     if line.count("(") != line.count(")"):
         return "unbalanced parentheses in the plan step", head.start(3)
-    return f"cannot read the plan step '{line.strip()}'", indent
+    close = line.index(")", head.end(3))
+    if "(" in line[head.end(3):close]:
+        return "expected '(action args)', found a '(' inside it", line.index("(", head.end(3))
+    rest = re.compile(rf"\s*(\[\s*{_NUMBER}\s*\])?\s*").match(line, close + 1)
+    if line[rest.end():].startswith("[") and not rest.group(1):
+        return "expected the duration as '[NUMBER]'", rest.end()
+    return f"unexpected '{line[rest.end():].strip()}' after the plan step", rest.end()
