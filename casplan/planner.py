@@ -12,12 +12,13 @@ expansion.py). No plan at a horizon means the next one is tried.
 """
 from __future__ import annotations
 
+import math
 import time
 from fractions import Fraction
 from typing import Callable
 
 from .encode.expansion import forbid, refinement
-from .encode.facts import Encoding, Options, encode
+from .encode.facts import VARIANTS, Encoding, Options, encode
 from .errors import UnsupportedError
 from .plan import Plan, PlanStep
 from .record import field, record
@@ -37,6 +38,20 @@ class PlannerOptions:
     time_limit: float | None = None
     tolerance: float = 0.01          # VAL's -t, used to validate and to separate happenings
     symmetry: bool = True
+
+    def __post_init__(self) -> None:
+        """ValueError for options that plan nothing (the command line refuses them
+        while reading its arguments)."""
+        for name in ("steps", "max_steps", "step"):
+            value = getattr(self, name)
+            if value is not None and (not isinstance(value, int) or value < 1):
+                raise ValueError(f"PlannerOptions.{name} must be a whole number of at least 1, got {value!r}")
+        for name in ("time_limit", "tolerance"):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value > 0):
+                raise ValueError(f"PlannerOptions.{name} must be a positive number, got {value!r}")
+        if self.variant not in VARIANTS or self.solver not in ("lpx", "ezcsp"):
+            raise ValueError(f"PlannerOptions: unknown variant {self.variant!r} or solver {self.solver!r}")
 
 
 @record

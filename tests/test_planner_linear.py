@@ -134,3 +134,11 @@ def test_encode_command():
     assert done.returncode == 0 and "#program base." in done.stdout and "&sum{" in done.stdout
     done = casplan("encode", folder / "domain.pddl", folder / "p01.pddl", "--steps", 3, "--format", "ezcsp")
     assert done.returncode == 0 and "cspdomain(r)." in done.stdout and "required(" in done.stdout
+
+
+@pytest.mark.parametrize("options", [dict(steps=0), dict(max_steps=-1), dict(step=0),
+                                     dict(time_limit=float("nan")), dict(tolerance=0),
+                                     dict(variant="fast"), dict(solver="z3")])
+def test_the_python_api_refuses_options_that_plan_nothing(options):
+    with pytest.raises(ValueError, match="PlannerOptions"):
+        PlannerOptions(**options)
