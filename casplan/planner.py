@@ -126,9 +126,10 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
     last = 0
     for steps in horizons(options):
         last = steps
-        ground = solver.extend(steps - 1)
+        ground = solver.extend(steps - 1, deadline=deadline.end)
         for _ in range(MAX_EXPANSIONS + 1):
             if deadline.passed():
+                note(Progress(steps, "timeout", ground, 0.0, {}))
                 return result(None, "timeout", steps, "time limit reached")
             status, answer, solve_time = solver.solve(deadline.left())
             if status == "timeout":

@@ -142,3 +142,14 @@ def test_encode_command():
 def test_the_python_api_refuses_options_that_plan_nothing(options):
     with pytest.raises(ValueError, match="PlannerOptions"):
         PlannerOptions(**options)
+
+
+def test_time_limit_stops_grounding_a_large_horizon():
+    """clingo cannot stop inside a grounding, so the planner stops between steps:
+    utc2 p20 at 30 steps used to ground for minutes past a 0.5 s limit."""
+    import time
+    started = time.perf_counter()
+    task = load_task(BENCHMARKS / "utc2" / "domain.pddl", BENCHMARKS / "utc2" / "p20.pddl")
+    result = plan(task, PlannerOptions(steps=30, time_limit=0.5))
+    assert result.status == "timeout" and result.progress[-1].outcome == "timeout"
+    assert time.perf_counter() - started < 30

@@ -61,10 +61,15 @@ class IncrementalSolver:
         self.asked: int | None = None  # the horizon whose goal check is on
         self.encoding = encoding
 
-    def extend(self, horizon: int, parts: list[tuple[str, list[int]]] = ()) -> float:
-        """Ground up to step ``horizon``, plus extra program parts; grounding time."""
+    def extend(self, horizon: int, parts: list[tuple[str, list[int]]] = (),
+               deadline: float | None = None) -> float:
+        """Ground up to step ``horizon``, plus extra program parts; grounding time.
+        Past the ``deadline`` (a perf_counter time) it stops between steps, and
+        the horizon is left unfinished: clingo cannot stop within a grounding."""
         started = time.perf_counter()
         while self.horizon < horizon:
+            if deadline is not None and time.perf_counter() >= deadline:
+                return time.perf_counter() - started
             t = self.horizon = self.horizon + 1
             self.ground([("step", [t]), ("state", [t + 1]), ("check", [t])])
         if parts:
