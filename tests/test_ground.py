@@ -155,5 +155,5 @@ def test_conditional_effects_are_rejected_with_the_construct_and_its_place():
                               "(done) (forall (?t - tank) (when (full ?t) (not (full ?t))))")
     with pytest.raises(UnsupportedError) as e:
         ground_text(text)
-    assert e.value.location == "q.pddl:4:3"
+    assert e.value.location == "q.pddl:6:45"          # the (when ...) itself
     assert "conditional effects ('when') are not supported" in e.value.message

@@ -159,8 +159,10 @@ def test_conditions_imply_equality_bare_functions_and_quantifiers(domain):
     assert ran == AddEffect(Atom("ran"))
     assert assign == NumericEffect("assign", Fluent("rate"), Op("^", (
         Op("neg", (Op("*", (num(2), Fluent("rate"), num(3))),)), num(2))))
-    assert forall == UniversalEffect((("?t", "tank"),), (ConditionalEffect(
-        Atom("available", ("?t",)), (DeleteEffect(Atom("available", ("?t",))),)),))
+    when, = forall.effects
+    assert forall.params == (("?t", "tank"),) and isinstance(when, ConditionalEffect)
+    assert when.condition == Atom("available", ("?t",))
+    assert when.effects == (DeleteEffect(Atom("available", ("?t",))),)
 
 
 def test_empty_precondition_functions_and_number_forms(domain):

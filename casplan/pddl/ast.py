@@ -53,9 +53,11 @@ class ContinuousEffect:
 
 @record(frozen=True)
 class ConditionalEffect:
-    """``(when condition effects)``."""
+    """``(when condition effects)``: kept so that grounding rejects it, where it is,
+    only in actions that are grounded."""
     condition: Condition
     effects: tuple["Effect", ...]
+    position: Position
 
 
 @record(frozen=True)

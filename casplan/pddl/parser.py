@@ -495,7 +495,7 @@ class _Body:
         if head == "when":
             _check_args(node, "when", 2)
             return [ConditionalEffect(self.condition(node[1], env),
-                                      tuple(self.effects(node[2], env, context)))]
+                                      tuple(self.effects(node[2], env, context)), _position(node))]
         if head in _NUMERIC_OPS:
             return [self._numeric_effect(node, head, env, context)]
         if head is None:

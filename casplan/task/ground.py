@@ -112,9 +112,9 @@ class Grounder:
             return make_and(expanded) if c.kind == "forall" else make_or(expanded)
         raise TypeError(c)
 
-    def effect(self, effects: Iterable[ast.Effect], binding: Binding, where: str) -> model.Effect:
+    def effect(self, effects: Iterable[ast.Effect], binding: Binding) -> model.Effect:
         add, delete, numeric = [], [], []
-        for e, b in self._expand(effects, binding, where):
+        for e, b in self._expand(effects, binding):
             if isinstance(e, ast.AddEffect):
                 add.append(self._atom(e.atom, b))
             elif isinstance(e, ast.DeleteEffect):
@@ -131,15 +131,16 @@ class Grounder:
                 out.append(model.Rate(self._fluent(e.fluent, binding), rate))
         return tuple(out)
 
-    def _expand(self, effects, binding: Binding, where: str) -> Iterator[tuple[ast.Effect, Binding]]:
+    def _expand(self, effects, binding: Binding) -> Iterator[tuple[ast.Effect, Binding]]:
         """Simple effects with the binding they are grounded under (``forall`` adds variables)."""
         for e in effects:
             if isinstance(e, ast.UniversalEffect):
                 for objs in product(*(self.types.members(t) for _, t in e.params)):
                     inner = {**binding, **dict(zip((v for v, _ in e.params), objs))}
-                    yield from self._expand(e.effects, inner, where)
+                    yield from self._expand(e.effects, inner)
             elif isinstance(e, ast.ConditionalEffect):
-                raise UnsupportedError("conditional effects ('when') are not supported", where)
+                raise UnsupportedError("conditional effects ('when') are not supported",
+                                       str(e.position))
             else:
                 yield e, binding
 
@@ -201,17 +202,15 @@ class Grounder:
         args = tuple(binding[v] for v, _ in schema.params)
         name = " ".join((schema.name,) + args)
         pre = self.condition(schema.precondition, binding)
-        where = str(schema.position)
         if schema.kind == "process":
             continuous = [e for e in schema.effects if isinstance(e, ast.ContinuousEffect)]
             return model.Process(name, schema.name, args, pre, self.rates(continuous, binding))
-        effect = self.effect(schema.effects, binding, where)
+        effect = self.effect(schema.effects, binding)
         cls = model.Event if schema.kind == "event" else model.Action
         return cls(name, schema.name, args, pre, effect)
 
     def durative(self, schema: ast.DurativeActionSchema, binding: Binding) -> model.DurativeAction:
         args = tuple(binding[v] for v, _ in schema.params)
-        where = str(schema.position)
         return model.DurativeAction(
             name=" ".join((schema.name,) + args), schema=schema.name, args=args,
             duration=tuple(model.DurationConstraint(d.op, self.expr(d.value, binding))
@@ -219,8 +218,8 @@ class Grounder:
             at_start=self.condition(schema.at_start, binding),
             over_all=self.condition(schema.over_all, binding),
             at_end=self.condition(schema.at_end, binding),
-            start_effect=self.effect(schema.start_effects, binding, where),
-            end_effect=self.effect(schema.end_effects, binding, where),
+            start_effect=self.effect(schema.start_effects, binding),
+            end_effect=self.effect(schema.end_effects, binding),
             rates=self.rates(schema.continuous_effects, binding))
 
     def instantiate(self, schema_name: str, args: tuple[str, ...]):
@@ -258,7 +257,7 @@ class Grounder:
         events = [a for a in events if a.precondition != FALSE]
         durative = [a for a in durative
                     if FALSE not in (a.at_start, a.over_all, a.at_end)]
-        tils = tuple(sorted((model.TimedLiteral(t.time, self.effect([t.effect], {}, p.file))
+        tils = tuple(sorted((model.TimedLiteral(t.time, self.effect([t.effect], {}))
                              for t in p.timed_literals), key=lambda t: t.time))
         actions, durative, processes, events = _reachable(
             self._init_atoms(), tils, actions, durative, processes, events)
