@@ -38,6 +38,7 @@ class PlannerOptions:
     time_limit: float | None = None
     tolerance: float = 0.01          # VAL's -t, used to validate and to separate happenings
     symmetry: bool = True
+    statistics: bool = True          # solver statistics per horizon (about 0.5 ms each)
 
     def __post_init__(self) -> None:
         """ValueError for options that plan nothing (the command line refuses them
@@ -109,6 +110,7 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
                                     idle_tail=options.steps is not None or options.step > 1))
     times["encode"] = time.perf_counter() - started
     solver = _solver(encoding, options)
+    statistics = solver.statistics if options.statistics else dict
     times["setup"] = solver.setup_time
     progress: list[Progress] = []
 
@@ -133,17 +135,17 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
                 return result(None, "timeout", steps, "time limit reached")
             status, answer, solve_time = solver.solve(deadline.left())
             if status == "timeout":
-                note(Progress(steps, "timeout", ground, solve_time, solver.statistics()))
+                note(Progress(steps, "timeout", ground, solve_time, statistics()))
                 return result(None, "timeout", steps, "time limit reached")
             if status == "unsat":
-                note(Progress(steps, "no plan", ground, solve_time, solver.statistics()))
+                note(Progress(steps, "no plan", ground, solve_time, statistics()))
                 break
             found = extract(encoding, answer)
             checked = time.perf_counter()
             report = validate(task, found, options.tolerance)
             times["validate"] = times.get("validate", 0.0) + time.perf_counter() - checked
             if report.valid:
-                note(Progress(steps, "plan", ground, solve_time, solver.statistics()))
+                note(Progress(steps, "plan", ground, solve_time, statistics()))
                 approximate = any(a.name == "inflow" and not
                                   encoding.flows.contexts[a.arguments[0].number].exact
                                   for a in answer.atoms)
@@ -151,7 +153,7 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
                               flows=f"approximate ({solver.approximation.describe()})"
                               if approximate else "exact")
             note(Progress(steps, f"rejected ({report.category}: {report.message})", ground,
-                          solve_time, solver.statistics()))
+                          solve_time, statistics()))
             started = time.perf_counter()
             step = refinement(encoding, answer, report, len(progress))
             if step.kind == "discretise" and not solver.approximation.refine():

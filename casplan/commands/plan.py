@@ -54,7 +54,7 @@ def run(args) -> int:
     options = PlannerOptions(variant=args.encoding or DEFAULT_VARIANT, solver=args.solver,
                              steps=args.steps, max_steps=args.max_steps, step=args.step,
                              time_limit=args.time_limit, tolerance=args.tolerance,
-                             symmetry=not args.no_symmetry)
+                             symmetry=not args.no_symmetry, statistics=args.stats or args.json)
 
     def progress(p) -> None:
         print(f"casplan: {p.steps} steps: ground {p.ground_time:.3f} s, solve "

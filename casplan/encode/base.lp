@@ -19,7 +19,10 @@
 % Program parts (multi-shot grounding): base = the task facts and step 0's start;
 % state(S) = what follows from the Boolean fluents of state S; step(T) = step T
 % and its happenings; check(T) = the goal and the end of the plan, switched on by
-% the external atom query(T) while T is the horizon.
+% the external atom query(T) while T is the horizon. Parts of step T that only
+% some tasks need are grounded only for them (Encoding.step_parts): processes(T)
+% (processes and events), tils(T), estim(T), heuristics(T) and symmetry(T); each
+% costs grounding time at every step even where it has no facts.
 
 #program base.
 % An equality on a single variable is written as two inequalities throughout:
@@ -59,6 +62,8 @@ blocked(X,s) :- numcond(X,_,L,_), coef(L,N,_,_), undefined(N,s).
 % ------------------------------------------------------------------ time
 &sum{ tend(t); -tstart(t) } >= 0.
 &sum{ tstart(t); -tend(T0) } = 0 :- T0 = t-1, t > 0.
+% zero(t): the step takes no time (events fired by the happenings before it, idle steps)
+&sum{ tend(t); -tstart(t) } <= 0 :- zero(t).
 
 % ------------------------------------------------------------------ conditions
 % A required condition is a disjunction (DNF): one disjunct K is chosen; its
@@ -106,6 +111,7 @@ require(C,final,t) :- inprogr(D,_,t), over_all(D,C).
 &sum{ tend(t); -tend(S); P/Q*v_final(N,S) : coef(L,N,P,Q) } >= R/W :- ends(D,S,t), duration(D,L), lin(L,ge,R,W).
 &sum{ tend(t); -tend(S); P/Q*v_final(N,S) : coef(L,N,P,Q) } =  R/W :- ends(D,S,t), duration(D,L), lin(L,eq,R,W).
 
+#program processes(t).
 % ------------------------------------------------------------------ processes and events
 % Must semantics: when the Boolean part of its condition holds, a process is
 % active throughout the step, or one of its numeric conditions J is false
@@ -139,8 +145,8 @@ need(Lc,final,t) :- occurs(E,t), event(E), numcond(E,_,_,Lc).
 1 { zero(t) ; triggered(E,J,t) : falsifier(E,J,_,_) } 1 :- occurs(E,t), event(E).
 need(L,initial,t) :- triggered(E,J,t), falsifier(E,J,L,_).
 need(Lc,final,t) :- triggered(E,J,t), falsifier(E,J,_,Lc).
-&sum{ tend(t); -tstart(t) } <= 0 :- zero(t).
 
+#program tils(t).
 % ------------------------------------------------------------------ timed initial literals
 { occurs(til(K),t) } :- pending(K,t).
 pending(K,J) :- pending(K,t), not occurs(til(K),t), J = t+1.
@@ -148,6 +154,7 @@ pending(K,J) :- pending(K,t), not occurs(til(K),t), J = t+1.
 &sum{ tend(t) } >= P/Q :- occurs(til(K),t), til(K,P,Q).
 &sum{ tend(t) } <= P/Q :- pending(K,t), til(K,P,Q).
 
+#program step(t).
 % ------------------------------------------------------------------ invariants
 require(C,initial,t) :- invariant(C).
 require(C,final,t) :- invariant(C).
@@ -231,6 +238,7 @@ zero(t) :- idle(t).
 :- idle(t), occurs(_,t).
 settled(t) :- idle(t), settled(T0), T0 = t-1.
 
+#program estim(t).
 % ------------------------------------------------------------------ estim
 % Variant estim: discrete fluents changed only by constant amounts are also
 % tracked as ASP integers val(N,I,V) (the value times scale(N,D)); a comparison
@@ -244,6 +252,7 @@ val(N,J,V+C) :- occurs(H,t), change(H,N,C), val(N,t,V), J = t+1.
 :- need(L,W,t), test(L,N,ge,B), at(W,t,I), val(N,I,V), V < B.
 :- need(L,W,t), test(L,N,eq,B), at(W,t,I), val(N,I,V), V != B.
 
+#program heuristics(t).
 % ------------------------------------------------------------------ heur
 % Variant heur (with clingo's domain heuristic): try first to start at step 0
 % the happenings that every plan needs and that are applicable initially.
@@ -257,6 +266,7 @@ val(N,J,V+C) :- occurs(H,t), change(H,N,C), val(N,t,V), J = t+1.
 #heuristic occurs(start(D),t) : durative(D), eager. [1,true]
 #heuristic occurs(A,t) : action(A), eager. [1,true]
 
+#program symmetry(t).
 % ------------------------------------------------------------------ symmetry
 % precedes(O1,O2): interchangeable objects; O2 is not used before O1 is.
 used(O,t) :- occurs(H,t), mentions(H,O).

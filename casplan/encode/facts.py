@@ -58,6 +58,8 @@ class Encoding:
     terms: dict[str, str] = field(default_factory=dict)   # operator name -> term
     # a process or event with a disjunctive condition -> the terms of its parts
     pieces: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    # the parts of base.lp's step(t) that this task needs besides step itself
+    step_parts: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         self.terms = {op.name: term for term, op in self.operators.items()}
@@ -200,16 +202,18 @@ class _FactWriter:
 
         out.append("% happenings that interfere")
         out.extend(f"mutex({a},{b})." for a, b in mutex_pairs(happenings))
-        if self.options.symmetry:
-            self.symmetry(mentions)
+        ordered = self.options.symmetry and self.symmetry(mentions)
         if self.options.variant == "heur":
             out.append("% happenings every plan needs, applicable initially")
             out.extend(f"landmark({'start(' + t + ')' if isinstance(op, DurativeAction) else t})."
                        for op in landmarks(task) for t in [self.names.ground(op.name)])
         facts = "\n".join(self.lines) + "\n% conditions and linear constraints\n" + \
             "\n".join(self.conds.take_new()) + "\n"
+        needed = {"processes": bool(task.processes or task.events), "tils": bool(task.timed_literals),
+                  "estim": bool(self.tracked), "heuristics": self.options.variant == "heur" or flows.nonlinear,
+                  "symmetry": ordered}
         return Encoding(task, self.options, facts, self.operators, self.conds, flows,
-                        pieces=self.pieces)
+                        pieces=self.pieces, step_parts=tuple(p for p, used in needed.items() if used))
 
     # ------------------------------------------------------------------ parts
 
@@ -286,10 +290,11 @@ class _FactWriter:
             const = Fraction(0)
         return {f: c for f, c in coeffs.items() if c != 0}, const
 
-    def symmetry(self, mentions: dict[str, tuple[str, ...]]) -> None:
+    def symmetry(self, mentions: dict[str, tuple[str, ...]]) -> bool:
+        """Facts ordering interchangeable objects; whether there are any."""
         chains = interchangeable(self.task)
         if not chains:
-            return
+            return False
         out = self.lines
         out.append("% interchangeable objects, in the order of their first use")
         members = {o for chain in chains for o in chain}
@@ -298,3 +303,4 @@ class _FactWriter:
                        for a, b in zip(chain, chain[1:]))
         for term, args in mentions.items():
             out.extend(f"mentions({term},{self.names.ident(o)})." for o in sorted(set(args) & members))
+        return True

@@ -42,8 +42,8 @@ def single_shot(encoding: Encoding, steps: int) -> str:
     for name, params, body in parts(base):
         if name == "state":
             out.extend(f"% state {s}\n" + _instantiate(body, "s", s) for s in range(steps + 1))
-        elif name == "step":
-            out.extend(f"% step {t}\n" + _instantiate(body, "t", t) for t in range(steps))
+        elif name == "step" or name in encoding.step_parts:
+            out.extend(f"% {name} {t}\n" + _instantiate(body, "t", t) for t in range(steps))
         elif name == "check":
             text = _instantiate(body, "t", steps - 1)
             out.append("% goal\n" + text.replace(f"#external query({steps - 1}).", f"query({steps - 1})."))

@@ -71,7 +71,8 @@ class IncrementalSolver:
             if deadline is not None and time.perf_counter() >= deadline:
                 return time.perf_counter() - started
             t = self.horizon = self.horizon + 1
-            self.ground([("step", [t]), ("state", [t + 1]), ("check", [t])])
+            self.ground([("step", [t]), *((part, [t]) for part in self.encoding.step_parts),
+                         ("state", [t + 1]), ("check", [t])])
         if parts:
             self.ground(parts)
         if self.asked is not None and self.asked != horizon:
