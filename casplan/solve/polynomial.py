@@ -44,11 +44,16 @@ def add(p: Poly, q: Poly, k: Fraction = Fraction(1)) -> Poly:
 
 def _accumulate(out: Poly, q: Poly, k: Fraction = Fraction(1)) -> None:
     for m, c in q.items():
-        v = out.get(m, 0) + k * c
-        if v:
-            out[m] = v
-        else:
-            out.pop(m, None)
+        _add_term(out, m, k * c)
+
+
+def _add_term(out: Poly, m: Mono, c: Fraction) -> None:
+    """Add ``c`` times the monomial ``m`` to ``out``, keeping no zero coefficient."""
+    v = out.get(m, 0) + c
+    if v:
+        out[m] = v
+    else:
+        out.pop(m, None)
 
 
 def scale(p: Poly, k: Fraction) -> Poly:
@@ -70,12 +75,7 @@ def mul(p: Poly, q: Poly) -> Poly:
     out: Poly = {}
     for m1, c1 in p.items():
         for m2, c2 in q.items():
-            m = _mono_mul(m1, m2)
-            v = out.get(m, 0) + c1 * c2
-            if v:
-                out[m] = v
-            else:
-                out.pop(m, None)
+            _add_term(out, _mono_mul(m1, m2), c1 * c2)
     return out
 
 
@@ -101,22 +101,13 @@ def substitute(p: Poly, x: str, q: Poly) -> Poly:
     for m, c in p.items():
         n = next((k for y, k in m if y == x), 0)
         if not n:
-            v = out.get(m, 0) + c
-            if v:
-                out[m] = v
-            else:
-                out.pop(m, None)
+            _add_term(out, m, c)
             continue
         if n not in powers:
             powers[n] = power(q, n)
         rest = tuple(item for item in m if item[0] != x)
         for m2, c2 in powers[n].items():
-            mono = _mono_mul(rest, m2)
-            v = out.get(mono, 0) + c * c2
-            if v:
-                out[mono] = v
-            else:
-                out.pop(mono, None)
+            _add_term(out, _mono_mul(rest, m2), c * c2)
     return out
 
 
