@@ -177,7 +177,7 @@ def _solver(encoding: Encoding, options: PlannerOptions):
         from .solve.ezcsp import GenerateAndTest
         return GenerateAndTest(encoding)
     from .solve.lpx import IncrementalSolver
-    domain = options.variant == "heur" or encoding.flows.nonlinear   # base.lp: heur, eager
+    domain = "heuristics" in encoding.step_parts      # base.lp's heur and eager sections
     return IncrementalSolver(encoding, ["--heuristic=Domain"] if domain else [])
 
 

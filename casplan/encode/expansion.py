@@ -33,7 +33,6 @@ class Refinement:
     kind: str                                   # 'checkpoint', 'discretise' or 'forbid'
     text: str = ""
     parts: list = field(default_factory=list)
-    reason: str = ""
 
 
 def refinement(encoding: Encoding, answer, report, count: int) -> Refinement:
@@ -47,8 +46,7 @@ def refinement(encoding: Encoding, answer, report, count: int) -> Refinement:
         text = "\n".join(encoding.conditions.take_new()) + \
             f"\ncheckpoint({count},{cond},{source},{rational(fraction)})."
         return Refinement("checkpoint", f"#program {part}.\n{text}\n",
-                          [(part, []), ("expansion", [count, step])],
-                          f"{report.source} at {fraction} of step {step}")
+                          [(part, []), ("expansion", [count, step])])
     point = _unforeseen(encoding, report, steps)
     approximate = _approximate_steps(encoding, answer)
     if point is not None and not (point[0] in approximate and _near_end(point[1])):
@@ -56,10 +54,9 @@ def refinement(encoding: Encoding, answer, report, count: int) -> Refinement:
         facts = "".join(f"checkpoint_must({count},{t},{rational(fraction)}).\n"
                         for t in encoding.pieces.get(term, (term,)))
         return Refinement("checkpoint", f"#program {part}.\n{facts}",
-                          [(part, []), ("expansion", [count, step])],
-                          f"{term} at {fraction} of step {step}")
+                          [(part, []), ("expansion", [count, step])])
     if approximate:
-        return Refinement("discretise", reason=f"steps {sorted(approximate)} are discretised")
+        return Refinement("discretise")
     return forbid(encoding, answer, count)
 
 

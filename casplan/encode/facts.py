@@ -23,13 +23,13 @@ from .symmetry import interchangeable
 from .variants import landmarks, tracked_fluents
 
 BASE = os.path.join(os.path.dirname(__file__), "base.lp")
+VARIANTS = ("basic", "heur", "estim")
 
 
 def base_program() -> str:
     """The domain-independent part of the encoding (base.lp)."""
     with open(BASE, encoding="utf-8") as file:
         return file.read()
-VARIANTS = ("basic", "heur", "estim")
 
 
 @record(frozen=True)

@@ -13,7 +13,6 @@ from __future__ import annotations
 import re
 from fractions import Fraction
 
-
 _INVALID = re.compile(r"[^a-z0-9_]")
 _RESERVED = {"not"}
 INT_LIMIT = 2**31 - 1

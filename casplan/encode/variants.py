@@ -56,8 +56,6 @@ def _linear(cmp: Compare) -> bool:
     return linear_form(cmp.difference()) is not None
 
 
-
-
 def landmarks(task: Task) -> list:
     """Actions and durative actions every plan needs that can start in the initial state."""
     forms = dnf(task.goal)

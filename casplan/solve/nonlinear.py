@@ -27,7 +27,7 @@ from ..encode.flows import FlowModel
 from ..encode.names import integer
 from . import polynomial as P
 from .polynomial import Poly
-from .system import EQ, Residual, System
+from .system import EQ, Residual, System, all_reasons
 from ..record import record
 
 CHECK_TIMEOUT_MS = 20_000
@@ -145,10 +145,7 @@ class NonlinearTheory:
             # for long after its timeout; what it would prove holds only at this
             # resolution anyway: a failure skips the assignment for this search
             self.stats["numeric failures"] += 1
-            every = 0
-            for _, _, reasons, _ in residual.constraints:
-                every |= reasons
-            return every, False
+            return all_reasons(residual.constraints), False
         self.stats["z3 calls"] += 1
         from .z3check import solve
         timeout = CHECK_TIMEOUT_MS

@@ -33,6 +33,15 @@ def pivot_order(name: str) -> tuple:
     return _RANK.get(head, 0), index, name
 
 
+def all_reasons(constraints) -> int:
+    """The union of the reasons of ``constraints`` (``(poly, op, reasons, ...)``):
+    what a nogood forbids when no smaller conflict is known."""
+    out = 0
+    for _, _, reasons, *_ in constraints:
+        out |= reasons
+    return out
+
+
 @record
 class Residual:
     """What is left of a system: constraints ``(poly, op, reasons, defines)``

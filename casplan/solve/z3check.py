@@ -16,7 +16,7 @@ import z3
 
 from . import polynomial as P
 from .polynomial import Poly
-from .system import EQ, LE, pivot_order
+from .system import EQ, LE, all_reasons, pivot_order
 
 
 CORE_TIMEOUT_MS = 250
@@ -24,9 +24,7 @@ CORE_TIMEOUT_MS = 250
 
 def solve(constraints: list[tuple[Poly, str, int, str | None]], timeout_ms: int):
     """('sat', values of the variables), or ('unsat' | 'unknown', reasons)."""
-    every = 0
-    for _, _, reasons, _ in constraints:
-        every |= reasons
+    every = all_reasons(constraints)
     constraints = _distinct(constraints)
     # nlsat's time depends on the order of the variables: times first, as
     # the steps follow each other, then the values that follow from them
@@ -71,11 +69,9 @@ def _core(formulas, constraints, timeout_ms: int) -> int:
     solver.set("timeout", max(1, timeout_ms))
     for k, formula in enumerate(formulas):
         solver.assert_and_track(formula, z3.Bool(f"c{k}"))
-    reasons = 0
     if solver.check() != z3.unsat:
-        for _, _, why, _ in constraints:
-            reasons |= why
-        return reasons
+        return all_reasons(constraints)
+    reasons = 0
     for name in solver.unsat_core():
         reasons |= constraints[int(str(name)[1:])][2]
     return reasons
