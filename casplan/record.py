@@ -3,7 +3,7 @@
 ``dataclasses.dataclass`` compiles each generated method separately (and makes
 slotted classes twice); on casplan's roughly sixty record classes that took
 about 30 ms of every run's 130 ms start-up, measured (5 ms with ``record``).
-``record`` compiles only ``__init__``, one small compile per class;
+``record`` compiles only ``__init__``, when the first instance is made;
 ``__eq__``, ``__hash__`` and ``__repr__`` are shared functions over the field
 values. It covers what casplan uses: fields from the class's own annotations,
 defaults, ``field(default_factory=...)``, ``frozen``, ``slots`` and ``eq``; no
@@ -114,13 +114,20 @@ def _make(cls, frozen: bool, slots: bool, eq: bool):
     source = [f"def __init__(self, {', '.join(params)}):", *(body or ["    pass"])]
     if post:
         source.append("    self.__post_init__()")
-    exec("\n".join(source), namespace)
+    made: list[type] = []
+
+    def __init__(self, *args, **kwargs):
+        # compiled at the first instance: a run makes instances of about half
+        # of the record classes, and compiling costs 0.1 ms per class
+        exec("\n".join(source), namespace)
+        made[0].__init__ = namespace["__init__"]
+        namespace["__init__"](self, *args, **kwargs)
 
     # defaults live in __init__; a slotted class cannot also keep them as class attributes
     attributes = {k: v for k, v in cls.__dict__.items()
                   if k not in ("__dict__", "__weakref__") and not (k in names and slots)
                   and not isinstance(v, _Factory)}
-    attributes.update(__init__=namespace["__init__"], _fields=names, __match_args__=names)
+    attributes.update(__init__=__init__, _fields=names, __match_args__=names)
     attributes.setdefault("__repr__", _repr)
     if eq:
         attributes["__eq__"], attributes["__hash__"] = _comparison(names, frozen)
@@ -128,4 +135,5 @@ def _make(cls, frozen: bool, slots: bool, eq: bool):
         attributes.update(__setattr__=_frozen_setattr, __delattr__=_frozen_delattr)
     if slots:
         attributes["__slots__"] = names
-    return type(cls)(cls.__name__, cls.__bases__, attributes)
+    made.append(type(cls)(cls.__name__, cls.__bases__, attributes))
+    return made[0]
