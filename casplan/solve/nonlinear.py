@@ -18,6 +18,8 @@ values of the plan (clingo-lpx's values ignore the polynomials).
 """
 from __future__ import annotations
 
+import functools
+import operator
 import time
 from fractions import Fraction
 
@@ -36,11 +38,13 @@ CHECK_TIMEOUT_MS = 20_000
 @record
 class _Linear:
     """A clingo-lpx ``&sum`` atom: elements (condition literals, coefficient,
-    variable), relation and bound."""
+    variable), relation and bound; ``conditions`` lists the literals of all
+    the elements' conditions (mostly none: the grounder resolves facts)."""
     literal: int
     elements: list[tuple[tuple[int, ...], Fraction, str]]
     op: str
     bound: Fraction
+    conditions: tuple[int, ...] = ()
 
 
 class NonlinearTheory:
@@ -50,7 +54,9 @@ class NonlinearTheory:
         self.flows = flows
         self.approximation = approximation      # constraints of discretised contexts
         self.linear: list[_Linear] = []
-        self.flow_atoms: list[tuple[int, clingo.Symbol]] = []   # inflow / inflow_at atoms
+        self.literals: dict[int, None] = {}     # the distinct literals of ``linear``
+        # inflow / inflow_at atoms: literal, symbol, whether their context is exact
+        self.flow_atoms: list[tuple[int, clingo.Symbol, bool]] = []
         self.cache: dict = {}
         self.values: dict[str, Fraction] | None = None  # the solution of the last accepted check
         self.deadline: float | None = None      # perf_counter time at which to give up
@@ -64,39 +70,49 @@ class NonlinearTheory:
     def init(self, init: clingo.PropagateInit) -> None:
         init.check_mode = clingo.PropagatorCheckMode.Total
         for atom in init.theory_atoms:
-            if atom.term.name != "sum" or atom.literal in self._seen:
+            literal = atom.literal
+            if literal in self._seen:
                 continue
-            self._seen.add(atom.literal)
-            op, guard = atom.guard
-            elements = [(tuple(init.solver_literal(c) for c in e.condition), *_term(e.terms[0]))
-                        for e in atom.elements]
-            self.linear.append(_Linear(init.solver_literal(atom.literal), elements, op,
-                                       _number(guard)))
+            # the printed atom in one call: reading its terms through clingo's
+            # API took some 50 calls per atom, most of the theory's time
+            text = str(atom)
+            if text.startswith("&sum{"):
+                self._seen.add(literal)
+                c = _read_sum(init, atom, literal, text)
+                self.linear.append(c)
+                self.literals[c.literal] = None
         for name, arity in (("inflow", 2), ("inflow_at", 5)):
             for sa in init.symbolic_atoms.by_signature(name, arity):
-                if sa.symbol not in self._known:
-                    self._known.add(sa.symbol)
-                    self.flow_atoms.append((init.solver_literal(sa.literal), sa.symbol))
+                sym = sa.symbol
+                if sym not in self._known:
+                    self._known.add(sym)
+                    exact = self.flows.contexts[sym.arguments[0].number].exact
+                    self.flow_atoms.append((init.solver_literal(sa.literal), sym, exact))
 
     def check(self, control: clingo.PropagateControl) -> None:
         true = control.assignment.is_true
-        flows = [(lit, sym) for lit, sym in self.flow_atoms if true(lit)]
+        flows = [f for f in self.flow_atoms if true(f[0])]
         if not flows:
             self.values = None
             return
         started = time.perf_counter()
         self.stats["checks"] += 1
+        on = set(filter(true, self.literals))   # many constraints share a literal
         system, reasons, approximate = System(), [], 0
         for index, c in enumerate(self.linear):
-            if true(c.literal):
-                present = tuple(k for k, (cond, _, _) in enumerate(c.elements) if all(map(true, cond)))
+            if c.literal in on:
+                present = None
+                reason = [c.literal]
+                if c.conditions:
+                    present = tuple(k for k, (cond, _, _) in enumerate(c.elements)
+                                    if all(map(true, cond)))
+                    reason += [lit if true(lit) else -lit for lit in c.conditions]
                 system.add(self._linear(index, c, present), c.op, 1 << len(reasons))
-                reasons.append([c.literal] + [lit if true(lit) else -lit
-                                              for cond, _, _ in c.elements for lit in cond])
-        for lit, sym in flows:
-            for poly, op, defines in self._flow(sym):
+                reasons.append(reason)
+        for lit, sym, exact in flows:
+            for poly, op, defines in self._flow(sym, exact):
                 system.add(poly, op, 1 << len(reasons), defines)
-            if not self.flows.contexts[sym.arguments[0].number].exact:
+            if not exact:
                 approximate |= 1 << len(reasons)
             reasons.append([lit])
         conflict, proven = self._solve(system.reduce(), bool(approximate))
@@ -164,26 +180,28 @@ class NonlinearTheory:
 
     # ------------------------------------------------------------ constraints
 
-    def _linear(self, index: int, c: _Linear, present: tuple[int, ...]) -> Poly:
+    def _linear(self, index: int, c: _Linear, present: tuple[int, ...] | None) -> Poly:
+        """The polynomial of constraint ``index`` with the elements ``present``
+        (None: all)."""
         key = (index, present)
         found = self.cache.get(key)
         if found is None:
             coeffs: dict[str, Fraction] = {}
-            for k in present:
+            for k in range(len(c.elements)) if present is None else present:
                 _, coeff, var = c.elements[k]
-                coeffs[var] = coeffs.get(var, 0) + coeff
+                coeffs[var] = coeffs[var] + coeff if var in coeffs else coeff
             found = self.cache[key] = P.linear(coeffs, -c.bound)
         return found
 
-    def _flow(self, sym: clingo.Symbol) -> list[tuple[Poly, str, str | None]]:
+    def _flow(self, sym: clingo.Symbol, exact: bool) -> list[tuple[Poly, str, str | None]]:
         """The constraints of ``inflow(X,T)`` (the contribution of context X in
         step T) or ``inflow_at(X,x,T,P,Q)`` (the same up to P/Q of step T)."""
-        args = [a.number for a in sym.arguments]
-        ctx = self.flows.contexts[args[0]]
-        key = sym if ctx.exact else (sym, self.approximation.substeps)
+        key = sym if exact else (sym, self.approximation.substeps)
         found = self.cache.get(key)
         if found is not None:
             return found
+        args = [a.number for a in sym.arguments]
+        ctx = self.flows.contexts[args[0]]
         if sym.name == "inflow":
             step, at, fraction = args[1], args[1], Fraction(1)
         else:
@@ -215,31 +233,95 @@ def _solve_linear(constraints) -> dict[str, Fraction] | None:
     return solve_linear_system(lines)
 
 
-def _number(term: clingo.TheoryTerm) -> Fraction:
-    """The value of a constant theory term (``3``, ``-3``, ``P/Q``, ``-P/Q``; an
-    integer may be a decimal string, casplan/encode/names.py)."""
-    if term.type == clingo.TheoryTermType.Number:
-        return Fraction(term.number)
-    if term.type == clingo.TheoryTermType.Symbol and term.name.startswith('"'):
-        return Fraction(term.name[1:-1])
-    args = [_number(a) for a in term.arguments]
-    if term.name == "-":
-        return -args[0] if len(args) == 1 else args[0] - args[1]
-    if term.name == "+":
-        return args[0] + args[1]
-    if term.name == "*":
-        return args[0] * args[1]
-    if term.name == "/":
-        return args[0] / args[1]
-    raise ValueError(f"not a number: {term}")
+def _read_sum(init: clingo.PropagateInit, atom: clingo.TheoryAtom, literal: int,
+              text: str) -> _Linear:
+    """A ``&sum`` atom (program literal ``literal``) from its printed form
+    ``&sum{e1;e2;...}op bound``."""
+    body, _, guard = text[5:].rpartition("}")
+    relation = len(guard) - len(guard.lstrip("<>="))
+    elements, conditions = [], ()
+    if ":" in body:     # conditional elements: their literals from clingo
+        elements = [(tuple(map(init.solver_literal, e.condition)),
+                     *_element(str(e).partition(":")[0])) for e in atom.elements]
+        conditions = tuple(lit for cond, _, _ in elements for lit in cond)
+    elif body:
+        elements = [((), *_element(e)) for e in body.split(";")]
+    return _Linear(init.solver_literal(literal), elements, guard[:relation],
+                   _value(guard[relation:]), conditions)
 
 
-def _term(term: clingo.TheoryTerm) -> tuple[Fraction, str]:
-    """(coefficient, variable) of a ``&sum`` element: ``x``, ``-x`` or ``c*x``."""
-    if term.type == clingo.TheoryTermType.Function and term.name == "-" and len(term.arguments) == 1:
-        c, v = _term(term.arguments[0])
-        return -c, v
-    if term.type == clingo.TheoryTermType.Function and term.name == "*" and len(term.arguments) == 2:
-        c, v = _term(term.arguments[1])
-        return _number(term.arguments[0]) * c, v
-    return Fraction(1), str(term)
+_CONSTANT = '()-+*/"0123456789'      # what the operations around a variable consist of
+
+
+def _element(text: str) -> tuple[Fraction, str]:
+    """(coefficient, variable) of a printed ``&sum`` element: ``x``, ``(-t)``
+    or ``(c*t)`` for a constant c. clingo prints every operation in
+    parentheses, and a variable is a function term, which starts with a
+    letter: the operations around it are the text before it, and their
+    closing parentheses all that follows it."""
+    start = len(text) - len(text.lstrip(_CONSTANT))
+    prefix = text[:start]
+    end = len(text) - prefix.count("(") + prefix.count(")")
+    if start == len(text) or text[end:] != ")" * (len(text) - end):
+        raise ValueError(f"not a linear term: {text}")
+    return _coefficient(prefix), text[start:end]
+
+
+@functools.cache
+def _coefficient(prefix: str) -> Fraction:
+    """The product of the operations ``(-`` and ``(c*`` before a variable."""
+    coeff = Fraction(1)
+    while prefix:
+        if prefix[0] != "(":
+            raise ValueError(f"not a linear term: {prefix}...")
+        depth = 0
+        for star, char in enumerate(prefix):
+            depth += (char == "(") - (char == ")")
+            if char == "*" and depth == 1:
+                coeff *= _value(prefix[1:star])
+                prefix = prefix[star + 1:]
+                break
+        else:
+            if prefix[1:2] != "-":
+                raise ValueError(f"not a linear term: {prefix}...")
+            coeff, prefix = -coeff, prefix[2:]
+    return coeff
+
+
+@functools.cache
+def _value(text: str) -> Fraction:
+    """The value of a printed constant theory term (``3``, ``-3``, ``(-3)``,
+    ``(P/Q)``, ``((-P)/Q)``; an integer may be a decimal string,
+    casplan/encode/names.py)."""
+    value, end = _operand(text + " ", 0)       # " " ends the text
+    if end != len(text):
+        raise ValueError(f"not a number: {text}")
+    return value
+
+
+_OPERATIONS = {"+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv}
+
+
+def _operand(text: str, i: int) -> tuple[Fraction, int]:
+    """The value of the term at ``text[i]`` and the index after it: an
+    integer (or a decimal string), possibly signed, or an operation in
+    parentheses."""
+    char = text[i]
+    if char == "-":
+        value, i = _operand(text, i + 1)
+        return -value, i
+    if char == '"':
+        end = text.index('"', i + 1)
+        return Fraction(int(text[i + 1:end])), end + 1
+    if char != "(":
+        end = i
+        while text[end].isdigit():
+            end += 1
+        return Fraction(int(text[i:end])), end
+    value, i = _operand(text, i + 1)
+    if text[i] in _OPERATIONS:
+        right, j = _operand(text, i + 1)
+        value, i = _OPERATIONS[text[i]](value, right), j
+    if text[i] != ")":
+        raise ValueError(f"not a number: {text[:-1]}")
+    return value, i + 1

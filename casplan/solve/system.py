@@ -67,7 +67,7 @@ class System:
         self.equalities: list[tuple[Poly, int]] = []
         self.comparisons: list[tuple[Poly, str, int, str | None] | None] = []   # None: merged
         self.protected: set[str] = set()
-        self.bounds: dict[frozenset, int] = {}   # q >= 0 -> its index in comparisons
+        self.bounds: dict[frozenset, int] = {}   # q >= 0 (_terms) -> its index in comparisons
 
     def add(self, poly: Poly, op: str, reasons: int, defines: str | None = None) -> None:
         """``poly op 0``. An equality that ``defines`` a variable is kept as it
@@ -83,12 +83,12 @@ class System:
             self.equalities.append((poly, reasons))
         else:
             sign = 1 if op == GE else -1
-            opposite = self.bounds.get(frozenset((m, -sign * c) for m, c in poly.items()))
+            opposite = self.bounds.get(_terms(poly, -sign))
             if opposite is not None and self.comparisons[opposite] is not None:
                 self.equalities.append((poly, reasons | self.comparisons[opposite][2]))
                 self.comparisons[opposite] = None
                 return
-            self.bounds[frozenset((m, sign * c) for m, c in poly.items())] = len(self.comparisons)
+            self.bounds[_terms(poly, sign)] = len(self.comparisons)
             self.comparisons.append((poly, op, reasons, None))
 
     def reduce(self) -> Residual:
@@ -97,10 +97,10 @@ class System:
         users: dict[str, set[str]] = {}        # free variable -> definitions that read it
 
         def substituted(p: Poly, reasons: int) -> tuple[Poly, int]:
-            for x in P.variables(p) & defs.keys():
-                p = P.substitute(p, x, defs[x])
+            found = P.variables(p) & defs.keys()
+            for x in found:
                 reasons |= why[x]
-            return p, reasons
+            return (P.substitute_all(p, defs) if found else p), reasons
 
         def define(x: str, q: Poly, reasons: int) -> None:
             for y in users.pop(x, ()):
@@ -126,7 +126,7 @@ class System:
             coeff = P.solvable_for(p, x)
             rest = dict(p)
             del rest[((x, 1),)]
-            define(x, P.scale(rest, -1 / coeff), reasons)
+            define(x, rest if coeff == -1 else P.scale(rest, -1 / coeff), reasons)
         for p, op, reasons, defines in pending + [c for c in self.comparisons if c is not None]:
             p, reasons = substituted(p, reasons)
             if P.variables(p):
@@ -135,6 +135,12 @@ class System:
                 out.conflict = reasons
                 return out
         return out
+
+
+def _terms(p: Poly, sign: int) -> frozenset:
+    """The terms of ``sign * p``, coefficients as integer pairs: hashing and
+    multiplying Fractions cost more than the rest of ``System.add``."""
+    return frozenset((m, sign * c.numerator, c.denominator) for m, c in p.items())
 
 
 def _holds(value: Fraction, op: str) -> bool:
