@@ -49,7 +49,8 @@ def _accumulate(out: Poly, q: Poly, k: Fraction = Fraction(1)) -> None:
 
 def _add_term(out: Poly, m: Mono, c: Fraction) -> None:
     """Add ``c`` times the monomial ``m`` to ``out``, keeping no zero coefficient."""
-    v = out.get(m, 0) + c
+    v = out.get(m)
+    v = c if v is None else v + c      # 0 + c, a new Fraction, took a third of reduce's time
     if v:
         out[m] = v
     else:
@@ -90,24 +91,53 @@ def variables(p: Poly) -> set[str]:
     return {x for m in p for x, _ in m}
 
 
-def degree(p: Poly) -> int:
+def degree(p: Poly) -> float:
+    """The total degree; infinite with a call, which is no polynomial."""
+    if any(x.startswith("call(") for m in p for x, _ in m):
+        return float("inf")
     return max((sum(n for _, n in m) for m in p), default=0)
+
+
+def call(op: str, x: str) -> Poly:
+    """``op(x)`` (sin, cos, exp, ... of the variable x) as a variable of its own,
+    which the numerical solver (casplan/solve/numeric.py) computes from x and
+    which no other solver is given (the contexts that have calls are approximate)."""
+    return variable(f"call({op},{x})")
+
+
+def called(name: str) -> tuple[str, str] | None:
+    """(op, x) of a call's variable, else None."""
+    if not name.startswith("call("):
+        return None
+    op, _, x = name[5:-1].partition(",")
+    return op, x
 
 
 def substitute(p: Poly, x: str, q: Poly) -> Poly:
     """``p`` with the variable ``x`` replaced by ``q``."""
+    return substitute_all(p, {x: q})
+
+
+def substitute_all(p: Poly, values: Mapping[str, Poly]) -> Poly:
+    """``p`` with every variable x of ``values`` replaced by ``values[x]``, in
+    one pass (so no value may contain a variable of ``values``): one
+    substitution after the other copied the whole polynomial each time."""
     out: Poly = {}
-    powers: dict[int, Poly] = {}
+    powers: dict[tuple[str, int], Poly] = {}
     for m, c in p.items():
-        n = next((k for y, k in m if y == x), 0)
-        if not n:
+        factors = [item for item in m if item[0] in values]
+        if not factors:
             _add_term(out, m, c)
             continue
-        if n not in powers:
-            powers[n] = power(q, n)
-        rest = tuple(item for item in m if item[0] != x)
-        for m2, c2 in powers[n].items():
-            _add_term(out, _mono_mul(rest, m2), c * c2)
+        for item in factors:
+            if item not in powers:
+                powers[item] = power(values[item[0]], item[1])
+        product = {tuple(item for item in m if item[0] not in values): c}
+        for item in factors[:-1]:
+            product = mul(product, powers[item])
+        for m1, c1 in product.items():
+            for m2, c2 in powers[factors[-1]].items():
+                _add_term(out, _mono_mul(m1, m2), c1 * c2)
     return out
 
 
@@ -156,7 +186,7 @@ def of_expr(e: Expr, values: Mapping[Fluent, Poly],
         for a in args:
             out = mul(out, a)
         return out
-    if not variables(args[1]):
+    if len(args) == 2 and not variables(args[1]):
         k = args[1].get(ONE, Fraction(0))
         if e.op == "/" and k:
             return scale(args[0], 1 / k)

@@ -156,3 +156,92 @@ def evaluate_poly(p: Poly, t: Expr) -> Expr:
     """The flow's value at time ``t`` (an expression, e.g. the step's duration)."""
     terms = [c if i == 0 else Op("*", (c, Op("^", (t, Num(Fraction(i)))))) for i, c in enumerate(p)]
     return simplify(Op("+", tuple(terms))) if terms else ZERO
+
+
+# --------------------------------------------------------------------------
+# integrals with sin, cos and exp
+
+TIME = Fluent("#t")          # the elapsed time in an antiderivative
+
+# A rate along polynomial flows as a polynomial in t plus waves: k * f(a + b*t)
+# for f in sin, cos, exp, with k, a, b expressions in the start values
+Wave = tuple[Expr, str, Expr, Expr]
+Series = tuple[Poly, tuple[Wave, ...]]
+WAVES = ("sin", "cos", "exp")
+
+
+def antiderivative(rate: Expr, flows: Mapping[Fluent, Poly]) -> Expr | None:
+    """The integral from 0 to ``TIME`` of ``rate`` along ``flows``, exact, when
+    the rate is a polynomial in t plus constant multiples of sin, cos or exp of
+    arguments linear in t (a heading that turns at a constant rate, a decay
+    read off a clock); None otherwise. The integral of a wave is written with
+    sinc and exprel, so that a turn rate of 0 needs no case of its own:
+    int_0^t cos(a + b s) ds = t cos(a + b t/2) sinc(b t/2), sin alike, and
+    int_0^t exp(a + b s) ds = t exp(a) exprel(b t)."""
+    series = _series(rate, flows)
+    if series is None:
+        return None
+    poly, waves = series
+    terms = [evaluate_poly(_integrate(poly), TIME)]
+    for k, f, a, b in waves:
+        if f == "exp":
+            shape = Op("*", (Op("exp", (a,)), Op("exprel", (Op("*", (b, TIME)),))))
+        else:
+            half = Op("*", (Num(Fraction(1, 2)), b, TIME))
+            shape = Op("*", (Op(f, (Op("+", (a, half)),)), Op("sinc", (half,))))
+        terms.append(Op("*", (k, TIME, shape)))
+    return simplify(Op("+", tuple(terms)))
+
+
+def _series(expr: Expr, flows: Mapping[Fluent, Poly]) -> Series | None:
+    """``expr`` along the flows as a Series, or None if it is not one."""
+    if not (isinstance(expr, Op) and expr.op in ("+", "-", "neg", "*", "/") + WAVES):
+        p = _as_poly(expr, flows)
+        return None if p is None else (p, ())
+    parts = [_series(a, flows) for a in expr.args]
+    if any(p is None for p in parts):
+        return None
+    op = expr.op
+    if op in WAVES:
+        ((p, waves),) = parts
+        if waves or len(p) > 2:
+            return None
+        if len(p) <= 1:
+            return _trim([Op(op, (_constant(p),))]), ()
+        return (), ((Num(Fraction(1)), op, p[0], p[1]),)
+    if op == "*":
+        out: Series = ((Num(Fraction(1)),), ())
+        for p in parts:
+            if _scalar(out) is not None:
+                out = _scale_series(p, _scalar(out))
+            elif _scalar(p) is not None:
+                out = _scale_series(out, _scalar(p))
+            elif not out[1] and not p[1]:
+                out = _mul(out[0], p[0]), ()
+            else:
+                return None          # a wave times t, or two waves
+        return out
+    if op == "/":
+        divisor = _scalar(parts[1])
+        if divisor is None:
+            return None
+        return _scale_series(parts[0], Op("/", (Num(Fraction(1)), divisor)))
+    signs = [-1 if op == "neg" or (op == "-" and (i > 0 or len(parts) == 1)) else 1
+             for i in range(len(parts))]
+    poly: Poly = ()
+    waves: tuple[Wave, ...] = ()
+    for sign, p in zip(signs, parts):
+        p = _scale_series(p, Num(Fraction(sign))) if sign < 0 else p
+        poly, waves = _add(poly, p[0]), waves + p[1]
+    return poly, waves
+
+
+def _scalar(series: Series) -> Expr | None:
+    """The value of a series that does not change with t, or None."""
+    poly, waves = series
+    return None if waves else _constant(poly)
+
+
+def _scale_series(series: Series, k: Expr) -> Series:
+    poly, waves = series
+    return _scale(poly, k), tuple((simplify(Op("*", (k, c))), f, a, b) for c, f, a, b in waves)

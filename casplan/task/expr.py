@@ -61,6 +61,13 @@ Expr = Union[Num, Fluent, DurationVar, Op]
 ARITHMETIC = {"+", "-", "*", "/", "^", "neg"}
 FUNCTIONS = {"sin", "cos", "sqrt", "exp", "abs", "log"}
 
+# Not in PDDL: closed-form integrals of sin, cos and exp use them
+# (casplan.task.dynamics), stated so that a rate of 0 divides nothing.
+INTERNAL: dict[str, Callable[[float], float]] = {
+    "sinc": lambda z: math.sin(z) / z if z else 1.0,        # sin(z) / z
+    "exprel": lambda z: math.expm1(z) / z if z else 1.0,    # (exp(z) - 1) / z
+}
+
 ZERO = Num(Fraction(0))
 ONE = Num(Fraction(1))
 
@@ -79,7 +86,7 @@ def _apply_float(op: str, args: list[float]) -> float:
     if op == "+":
         return sum(args)
     if op == "-":
-        return args[0] - sum(args[1:])
+        return args[0] - sum(args[1:]) if len(args) > 1 else -args[0]
     if op == "neg":
         return -args[0]
     if op == "*":
@@ -91,6 +98,8 @@ def _apply_float(op: str, args: list[float]) -> float:
         return args[0] / args[1]
     if op == "^":
         return args[0] ** args[1]
+    if op in INTERNAL:
+        return INTERNAL[op](args[0])
     return getattr(math, "fabs" if op == "abs" else op)(args[0])
 
 
@@ -99,7 +108,7 @@ def _apply_exact(op: str, args: list[Fraction]) -> Fraction | None:
     if op == "+":
         return sum(args, Fraction(0))
     if op == "-":
-        return args[0] - sum(args[1:], Fraction(0))
+        return args[0] - sum(args[1:], Fraction(0)) if len(args) > 1 else -args[0]
     if op == "neg":
         return -args[0]
     if op == "*":
