@@ -183,21 +183,17 @@ def _solver(encoding: Encoding, options: PlannerOptions):
 
 def extract(encoding: Encoding, answer) -> Plan:
     """The timed plan of an answer set: planned happenings at the end times of
-    their steps; a durative action lasts from its start to its next end."""
+    their steps; each copy of a durative action lasts from its start to its own
+    end (``ends(D,S,T)``: the copy started at step S ends at step T; copies
+    that overlap end in any order)."""
     tend = {int(k[5:-1]): v for k, v in answer.values.items() if k.startswith("tend(")}
-    starts, ends, actions = [], {}, []
-    for happening, step in answer.occurs():
-        if happening.name == "start":
-            starts.append((str(happening.arguments[0]), step))
-        elif happening.name == "end":
-            ends.setdefault(str(happening.arguments[0]), []).append(step)
-        elif str(happening) in encoding.operators:
-            actions.append((str(happening), step))
-    steps = [PlanStep(tend[s], encoding.operators[a].name) for a, s in actions]
-    for term, s in starts:
-        end = min(e for e in ends[term] if e > s)
-        op: DurativeAction = encoding.operators[term]
-        steps.append(PlanStep(tend[s], op.name, tend[end] - tend[s]))
+    steps = [PlanStep(tend[s], encoding.operators[str(h)].name) for h, s in answer.occurs()
+             if str(h) in encoding.operators]
+    for atom in answer.atoms:
+        if atom.name == "ends":
+            term, start, end = str(atom.arguments[0]), atom.arguments[1].number, atom.arguments[2].number
+            op: DurativeAction = encoding.operators[term]
+            steps.append(PlanStep(tend[start], op.name, tend[end] - tend[start]))
     return Plan(tuple(sorted(steps, key=lambda p: (p.time, p.name))))
 
 

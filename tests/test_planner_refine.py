@@ -4,7 +4,7 @@ from fractions import Fraction
 
 import pytest
 
-from casplan.encode.expansion import refinement
+from casplan.encode.expansion import POINTS, refinement
 from casplan.encode.facts import encode
 from casplan.planner import extract
 from casplan.solve.lpx import IncrementalSolver
@@ -39,9 +39,10 @@ def test_checkpoint_constrains_the_fluents_inside_a_step(bound):
     assert status == ("sat" if bound == 400 else "unsat")
     if status == "unsat":
         return
-    # the new variable is the value half-way through step 2, and it keeps the condition
+    # the new variable (checkpoint 1 * POINTS, the first of refinement 1) is the
+    # value half-way through step 2, and it keeps the condition
     v0, v1 = answer.values["v_initial(fuellevel(gen),2)"], answer.values["v_final(fuellevel(gen),2)"]
-    assert answer.values["v_at(fuellevel(gen),1)"] == (v0 + v1) / 2 >= 400
+    assert answer.values[f"v_at(fuellevel(gen),{POINTS})"] == (v0 + v1) / 2 >= 400
 
 
 def test_other_rejections_forbid_the_candidate():

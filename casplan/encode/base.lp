@@ -32,6 +32,7 @@
 #show occurs/2.
 #show active/2.
 #show inflow/2.
+#show ends/3.
 
 holds(F,0) :- init(F).
 &sum{ v_initial(N,0) } <= P/Q :- init_value(N,P,Q).
@@ -95,14 +96,23 @@ var_at(next,t,N,v_initial(N,J)) :- numeric(N), J = t+1.
 
 % ------------------------------------------------------------------ durative actions
 % The copy of D started at step S is in progress from step S+1 until it ends.
+% Copies may overlap where overlaps(D) (elsewhere D's own start condition
+% keeps them apart, casplan/encode/overlap.py). At most one copy starts and
+% one ends in a step: two would be the same snap action twice, whose effects
+% the step would apply once.
 inprogr(D,S,t) :- open(D,S,T0), T0 = t-1.
 { ends(D,S,t) } :- inprogr(D,S,t).
 occurs(end(D),t) :- ends(D,S,t).
+:- overlaps(D), 2 { ends(D,S,t) : inprogr(D,S,t) }.
 open(D,t,t) :- occurs(start(D),t).
 open(D,S,t) :- inprogr(D,S,t), not ends(D,S,t).
-% copies of one durative action do not overlap
-:- occurs(start(D),t), inprogr(D,S,t), not ends(D,S,t).
 active(D,t) :- inprogr(D,_,t).
+% copies(X,t,K): the source X (durative action or process) is active in step t
+% with K copies in progress, and its rates count K times; max_copies(D,M):
+% at most M at once (a non-linear context is needed for each number)
+copies(X,t,1) :- active(X,t), not overlaps(X).
+copies(D,t,K) :- overlaps(D), active(D,t), K = #count{ S : inprogr(D,S,t) }.
+:- copies(D,t,K), max_copies(D,M), K > M.
 require(C,initial,t) :- inprogr(D,_,t), over_all(D,C).
 require(C,final,t) :- inprogr(D,_,t), over_all(D,C).
 % the duration: tend(t) - tend(S) (S: the start step, tend(S) its start time)
@@ -196,8 +206,9 @@ assigned(N,t) :- occurs(H,t), effect(H,N,X), not effect_coef(X,N,_,_).
 % - ratio(S,N,M,P,Q): P/Q times S's contribution to M;
 % - flow(S,N,X): the integral of the rate along the step's flows, which depends
 %   on the context X (the sources flow_in(X,_) are active, flow_out(X,_) are
-%   not); inflow(X,t) switches the non-linear theory's constraint for it on
-%   (casplan/solve/nonlinear.py).
+%   not, flow_copies(X,S1,K) with K copies); inflow(X,t) switches the
+%   non-linear theory's constraint for it on (casplan/solve/nonlinear.py).
+% The contribution of a source is that of all its copies (copies(S,t,C)).
 ab(N,t) :- active(S,t), changes(S,N).
 :- ab(N,t), undefined(N,t).
 &sum{ v_final(N,t); -v_initial(N,t) } = 0 :- numeric(N), not ab(N,t).
@@ -205,19 +216,20 @@ ab(N,t) :- active(S,t), changes(S,N).
 % each rate is an integer) changes by its net rate K/L times the duration: one
 % constraint per step and net rate instead of one per source, which keeps
 % clingo-lpx's tableau small.
-net_rate(N,t,K) :- ab(N,t), rate_scale(N,L), K = #sum{ P*L/Q,S : active(S,t), rate(S,N,P,Q) }.
+net_rate(N,t,K) :- ab(N,t), rate_scale(N,L), K = #sum{ C*P*L/Q,S : copies(S,t,C), rate(S,N,P,Q) }.
 &sum{ v_final(N,t); -v_initial(N,t); -K/L*tend(t); K/L*tstart(t) } = 0 :- net_rate(N,t,K), rate_scale(N,L).
 &sum{ v_final(N,t); -v_initial(N,t); -v(contrib(N,S),t) : changes(S,N) } = 0 :- ab(N,t), not rate_scale(N,_).
 &sum{ v(contrib(N,S),t) } <= 0 :- ab(N,t), changes(S,N), not active(S,t), not rate_scale(N,_).
 &sum{ v(contrib(N,S),t) } >= 0 :- ab(N,t), changes(S,N), not active(S,t), not rate_scale(N,_).
-&sum{ v(contrib(N,S),t); -P/Q*tend(t); P/Q*tstart(t) } = 0 :- active(S,t), rate(S,N,P,Q), not rate_scale(N,_).
+&sum{ v(contrib(N,S),t); -C*P/Q*tend(t); C*P/Q*tstart(t) } = 0 :- copies(S,t,C), rate(S,N,P,Q), not rate_scale(N,_).
 factor(S,N,t,K) :- active(S,t), lrate(S,N,_),
     K = #sum{ C,const : lrate_const(S,N,C); C*V,M : lrate_coef(S,N,M,C), val(M,t,V) }.
 :- active(S,t), lrate_coef(S,N,M,_), undefined(M,t).
-&sum{ v(contrib(N,S),t); -K/L*tend(t); K/L*tstart(t) } = 0 :- factor(S,N,t,K), lrate(S,N,L).
+&sum{ v(contrib(N,S),t); -C*K/L*tend(t); C*K/L*tstart(t) } = 0 :- factor(S,N,t,K), lrate(S,N,L), copies(S,t,C).
 &sum{ v(contrib(N,S),t); -P/Q*v(contrib(M,S),t) } = 0 :- active(S,t), ratio(S,N,M,P,Q).
 inflow(X,t) :- flow(S,N,X), active(S,t),
-    active(S1,t) : flow_in(X,S1); not active(S0,t) : flow_out(X,S0).
+    active(S1,t) : flow_in(X,S1); not active(S0,t) : flow_out(X,S0);
+    copies(S2,t,K) : flow_copies(X,S2,K).
 
 % ------------------------------------------------------------------ no empty steps
 % A step ends with a happening, or a process starts or stops there.
@@ -264,6 +276,9 @@ val(N,J,V+C) :- occurs(H,t), change(H,N,C), val(N,t,V), J = t+1.
 % answer that leaves out a needed happening (a refuel too few) costs a whole
 % check, while one with a happening it does not need is mostly still feasible.
 #heuristic occurs(start(D),t) : durative(D), eager. [1,true]
+% ... but one copy at a time first: an answer that starts a second copy of an
+% action already in progress is tried only after those that do not
+#heuristic occurs(start(D),t) : overlaps(D), active(D,t), eager. [2,false]
 #heuristic occurs(A,t) : action(A), eager. [1,true]
 
 #program symmetry(t).

@@ -26,6 +26,12 @@ from .names import rational
 from ..record import field, record
 
 EDGE = Fraction(1, 1000)    # fractions this close to a step's ends are its ends
+# Checkpoints for an event or process switch the candidate did not foresee: at
+# its instant and evenly between there and the end of the step. A condition that
+# crossed its bound inside a step mostly stays crossed for a while, and a single
+# checkpoint only moves the crossing a little further each time (descent p18,
+# two thrusts: 20 expansions at creeping instants without, 1 with them).
+POINTS = 4
 
 
 @record
@@ -36,25 +42,28 @@ class Refinement:
 
 
 def refinement(encoding: Encoding, answer, report, count: int) -> Refinement:
-    """What to add for refinement number ``count`` after ``report`` rejected ``answer``."""
+    """What to add for refinement number ``count`` after ``report`` rejected ``answer``
+    (its checkpoints are numbered from ``count * POINTS``)."""
     part = f"refinement_{count}"
+    first = count * POINTS
     steps = _steps(answer)
     point = _invariant(encoding, report, steps)
     if point is not None:
         step, fraction, source = point
         cond = encoding.conditions.condition(report.condition)
         text = "\n".join(encoding.conditions.take_new()) + \
-            f"\ncheckpoint({count},{cond},{source},{rational(fraction)})."
+            f"\ncheckpoint({first},{cond},{source},{rational(fraction)})."
         return Refinement("checkpoint", f"#program {part}.\n{text}\n",
-                          [(part, []), ("expansion", [count, step])])
+                          [(part, []), ("expansion", [first, step])])
     point = _unforeseen(encoding, report, steps)
     approximate = _approximate_steps(encoding, answer)
     if point is not None and not (point[0] in approximate and _near_end(point[1])):
         step, fraction, term = point
-        facts = "".join(f"checkpoint_must({count},{t},{rational(fraction)}).\n"
-                        for t in encoding.pieces.get(term, (term,)))
+        fractions = [fraction + (1 - fraction) * Fraction(k, POINTS) for k in range(POINTS)]
+        facts = "".join(f"checkpoint_must({first + k},{t},{rational(f)}).\n"
+                        for k, f in enumerate(fractions) for t in encoding.pieces.get(term, (term,)))
         return Refinement("checkpoint", f"#program {part}.\n{facts}",
-                          [(part, []), ("expansion", [count, step])])
+                          [(part, [])] + [("expansion", [first + k, step]) for k in range(POINTS)])
     if approximate:
         return Refinement("discretise")
     return forbid(encoding, answer, count)

@@ -19,11 +19,16 @@ from .conditions import ConditionFacts, Linear
 from .flows import FlowModel, encode_flows
 from .interference import mutex_pairs
 from .names import INT_LIMIT, Names, rational
+from .overlap import overlapping
 from .symmetry import interchangeable
 from .variants import landmarks, tracked_fluents
 
 BASE = os.path.join(os.path.dirname(__file__), "base.lp")
 VARIANTS = ("basic", "heur", "estim")
+# copies of one durative action whose rates a net rate may sum (net_rate in
+# base.lp, in clingo's 32-bit integers): one starts per step at most, and
+# horizons stay below this (--max-steps is 40 by default)
+MAX_SUMMED_COPIES = 100
 
 
 def base_program() -> str:
@@ -69,21 +74,24 @@ class Encoding:
         return base_program() + "\n#program base.\n" + self.facts
 
 
-def constant_rate_scales(flows: FlowModel) -> dict[Fluent, int]:
+def constant_rate_scales(flows: FlowModel, overlapping: frozenset[str] = frozenset()) \
+        -> dict[Fluent, int]:
     """The fluents that only constant rates change, each with the least common
-    denominator of those rates (base.lp sums them as integers, ``net_rate``)."""
-    rates: dict[Fluent, list[Fraction]] = {}
+    denominator of those rates (base.lp sums them as integers, ``net_rate``,
+    those of the ``overlapping`` sources once per copy)."""
+    rates: dict[Fluent, list[tuple[Fraction, int]]] = {}
     changing: set[Fluent] = set()
-    for per_fluent in flows.sources.values():
+    for term, per_fluent in flows.sources.items():
+        copies = MAX_SUMMED_COPIES if term in overlapping else 1
         for f, rate in per_fluent.items():
             form = linear_form(rate)
             if form is None or form[0]:
                 changing.add(f)
             elif form[1] != 0:
-                rates.setdefault(f, []).append(form[1])
-    scales = {f: lcm(*(r.denominator for r in rs)) for f, rs in rates.items() if f not in changing}
+                rates.setdefault(f, []).append((form[1], copies))
+    scales = {f: lcm(*(r.denominator for r, _ in rs)) for f, rs in rates.items() if f not in changing}
     return {f: scale for f, scale in scales.items()
-            if sum(abs(r.numerator) * scale for r in rates[f]) <= INT_LIMIT}
+            if sum(abs(r.numerator) * scale * k for r, k in rates[f]) <= INT_LIMIT}
 
 
 def encode(task: Task, options: Options = Options()) -> Encoding:
@@ -108,6 +116,7 @@ class _FactWriter:
         self.effects = 0
         self.operators: dict[str, object] = {}
         self.sources: dict[str, tuple] = {}   # term -> rates, of durative actions and processes
+        self.overlapping: set[str] = set()      # durative actions whose copies may overlap
         self.pieces: dict[str, tuple[str, ...]] = {}   # process or event term -> its parts' terms
 
     def run(self) -> Encoding:
@@ -144,13 +153,17 @@ class _FactWriter:
             happenings[term] = (a.precondition, a.effect)
             mentions[term] = a.args
 
-        out.append("% durative actions")
+        out.append("% durative actions (overlaps: copies may run at once)")
+        overlaps = {id(d) for d in overlapping(task)}
         for d in task.durative_actions:
             term = self.names.ground(d.name)
             start, end = f"start({term})", f"end({term})"
             if not (self.require("pre", start, d.at_start) and self.require("pre", end, d.at_end)):
                 continue
             out.append(f"durative({term}).")
+            if id(d) in overlaps:
+                out.append(f"overlaps({term}).")
+                self.overlapping.add(term)
             self.require("over_all", term, d.over_all)
             for dc in d.duration:
                 out.append(f"duration({term},{self.duration(dc)}).")
@@ -170,9 +183,11 @@ class _FactWriter:
                     self.sources[term] = p.rates
 
         out.append("% continuous change: contributions of sources to fluents")
-        flows = encode_flows(self.sources, task.fluent_class, self.tracked, fluent)
+        overlapping_terms = frozenset(self.overlapping)
+        flows = encode_flows(self.sources, task.fluent_class, self.tracked, fluent, overlapping_terms)
         out.extend(flows.lines)
-        out.extend(f"rate_scale({fluent(f)},{scale})." for f, scale in constant_rate_scales(flows).items())
+        out.extend(f"rate_scale({fluent(f)},{scale})."
+                   for f, scale in constant_rate_scales(flows, overlapping_terms).items())
         if flows.nonlinear:
             out.append("eager.")
 

@@ -19,11 +19,17 @@ is the integral of its rate along the flows of that step. By kind of rate:
   no closed form (a rate that depends on its own fluent, a division by a
   changing fluent) the context is discretised (``casplan.encode.discretise``)
   and a plan that uses it is approximate until the validator accepts it.
+
+Copies of a durative action that run at once (casplan/encode/overlap.py) add
+their rates as many times: ASP multiplies constant and tracked rates by their
+number in each step (``copies(S,T,K)``), and a context also fixes how many
+copies of its sources run (``flow_copies(X,S,K)``), at most MAX_COPIES each
+(``max_copies``), since every number is a flow of its own.
 """
 from __future__ import annotations
 
 from fractions import Fraction
-from itertools import combinations
+from itertools import combinations, product
 from math import lcm
 
 from ..errors import UnsupportedError
@@ -34,20 +40,23 @@ from ..task.model import Rate
 from .names import rational
 
 MAX_CONTEXT_SOURCES = 6      # other sources a contribution may depend on (2^6 contexts)
+MAX_COPIES = 2               # copies at once of a durative action in a context
 
 
 @record(frozen=True, eq=False)
 class Context:
     """Source ``source``'s contribution to ``fluent`` while the sources
-    ``present`` are active and ``absent`` are not."""
+    ``present`` are active and ``absent`` are not, the sources in ``copies``
+    with that many copies in progress (the others with one)."""
     ident: int
     source: str                      # ASP term of the source
     fluent: Fluent
-    rate: Expr                       # the source's rate on the fluent
+    rate: Expr                       # the source's rate on the fluent, times its copies
     present: tuple[str, ...]
     absent: tuple[str, ...]
     rates: dict[Fluent, Expr]        # total rates of the fluents the rate depends on
     poly: Poly | None                # the exact contribution in the elapsed time t, or None
+    copies: tuple[tuple[str, int], ...] = ()
 
     @property
     def exact(self) -> bool:
@@ -73,8 +82,10 @@ class FlowModel:
 
 
 def encode_flows(sources: dict[str, tuple[Rate, ...]], fluent_class: dict[Fluent, str],
-                 tracked: dict[Fluent, int], fluent_term) -> FlowModel:
-    """The flow facts of the sources (term -> rates); ``fluent_term`` names a fluent."""
+                 tracked: dict[Fluent, int], fluent_term,
+                 overlapping: frozenset[str] = frozenset()) -> FlowModel:
+    """The flow facts of the sources (term -> rates); ``fluent_term`` names a
+    fluent; ``overlapping``: the durative actions whose copies may overlap."""
     model = FlowModel(terms={f: fluent_term(f) for f in fluent_class})
     continuous = {f for f, kind in fluent_class.items() if kind == "continuous"}
     rates: dict[str, dict[Fluent, Expr]] = {}
@@ -117,14 +128,21 @@ def encode_flows(sources: dict[str, tuple[Rate, ...]], fluent_class: dict[Fluent
             for f, k in others:
                 out.append(f"ratio({term},{fluent_term(f)},{fluent_term(first)},{rational(k / k0)}).")
                 note("multiple of another contribution", term, f)
-            for ctx in _contexts(model, term, first, per_fluent[first], rates, drivers, continuous):
+            for ctx in _contexts(model, term, first, per_fluent[first], rates, drivers, continuous,
+                                 overlapping):
                 model.contexts[ctx.ident] = ctx
                 out.append(f"flow({term},{fluent_term(first)},{ctx.ident}).")
                 out.extend(f"flow_in({ctx.ident},{s})." for s in ctx.present)
                 out.extend(f"flow_out({ctx.ident},{s})." for s in ctx.absent)
+                out.extend(f"flow_copies({ctx.ident},{s},{k})." for s, k in ctx.copies)
                 note("polynomial (exact)" if ctx.exact else "discretised (approximate)", term,
-                     first if len(ctx.present) + len(ctx.absent) == 0
-                     else f"{first} with {', '.join(ctx.present) or 'no other source'}")
+                     first if len(ctx.present) + len(ctx.absent) + len(ctx.copies) == 0
+                     else f"{first} with {', '.join(ctx.present) or 'no other source'}"
+                          + "".join(f", {k} copies of {s}" for s, k in ctx.copies))
+    bounded = sorted({s for ctx in model.contexts.values() for s, _ in ctx.copies})
+    out.extend(f"max_copies({s},{MAX_COPIES})." for s in bounded)
+    if bounded:
+        model.kinds[f"at most {MAX_COPIES} copies at once (non-linear rates)"] = bounded
     return model
 
 
@@ -161,25 +179,26 @@ def _factor(expr: Expr) -> tuple[Fraction, Expr]:
 
 
 def _unapproximable(expr: Expr) -> str | None:
-    """An operator of ``expr`` that a discretised flow cannot state as a
-    polynomial constraint (casplan/solve/approximate.py: + - * /, integer
-    powers and square roots can), or None."""
+    """An operator of ``expr`` that a discretised flow cannot state
+    (casplan/solve/approximate.py: + - * /, integer powers, square roots,
+    sin, cos, exp and log can), or None."""
     if not isinstance(expr, Op):
         return None
     if expr.op == "^":
         k = expr.args[1]
         if not (isinstance(k, Num) and k.value.denominator == 1 and k.value >= 0):
             return "a power that is not a natural number"
-    elif expr.op not in ("+", "-", "neg", "*", "/", "sqrt"):
+    elif expr.op not in ("+", "-", "neg", "*", "/", "sqrt", "sin", "cos", "exp", "log"):
         return expr.op
     return next(filter(None, map(_unapproximable, expr.args)), None)
 
 
 def _contexts(model: FlowModel, term: str, fluent: Fluent, rate: Expr,
               rates: dict[str, dict[Fluent, Expr]], drivers: dict[Fluent, set[str]],
-              continuous: set[Fluent]) -> list[Context]:
+              continuous: set[Fluent], overlapping: frozenset[str]) -> list[Context]:
     """One context per combination of the other sources that drive what ``rate``
-    depends on (the fluents it reads, the fluents their rates read, ...)."""
+    depends on (the fluents it reads, the fluents their rates read, ...), and
+    per number of copies of each of those and of ``term`` that may overlap."""
     closure: set[Fluent] = set()
     pending = list(fluents_of(rate) & continuous)
     while pending:
@@ -198,20 +217,29 @@ def _contexts(model: FlowModel, term: str, fluent: Fluent, rate: Expr,
     for size in range(len(others) + 1):
         for present in combinations(others, size):
             active = (term, *present)
-            system = total_rates(Rate(f, r) for s in active for f, r in rates[s].items()
-                                 if f in closure)
-            flows = closed_form(system)
-            poly = integral(rate, flows) if flows is not None else None
-            if poly is not None and any(degree(c) is None for c in poly):
-                poly = None          # e.g. a division by a discrete fluent: not for Z3
-            if poly is None:
-                for e in (rate, *system.values()):
-                    bad = _unapproximable(e)
-                    if bad:
-                        raise UnsupportedError(f"the rate {rate} of ({term}) on {fluent} has no "
-                                               f"closed form and uses {bad}, which the "
-                                               "discretised flows cannot express as polynomials")
-            found.append(Context(len(model.contexts) + len(found), term, fluent, rate,
-                                 present, tuple(s for s in others if s not in present),
-                                 system, poly))
+            counted = [s for s in active if s in overlapping]
+            for numbers in product(range(1, MAX_COPIES + 1), repeat=len(counted)):
+                copies = dict(zip(counted, numbers))
+                own = _times(copies.get(term, 1), rate)
+                system = total_rates(Rate(f, _times(copies.get(s, 1), r))
+                                     for s in active for f, r in rates[s].items() if f in closure)
+                flows = closed_form(system)
+                poly = integral(own, flows) if flows is not None else None
+                if poly is not None and any(degree(c) is None for c in poly):
+                    poly = None          # e.g. a division by a discrete fluent: not for Z3
+                if poly is None:
+                    for e in (rate, *system.values()):
+                        bad = _unapproximable(e)
+                        if bad:
+                            raise UnsupportedError(f"the rate {rate} of ({term}) on {fluent} has "
+                                                   f"no closed form and uses {bad}, which the "
+                                                   "discretised flows cannot express")
+                found.append(Context(len(model.contexts) + len(found), term, fluent, own,
+                                     present, tuple(s for s in others if s not in present),
+                                     system, poly, tuple(copies.items())))
     return found
+
+
+def _times(k: int, expr: Expr) -> Expr:
+    """``expr`` counted ``k`` times (the rate of k copies)."""
+    return expr if k == 1 else Op("*", (Num(Fraction(k)), expr))

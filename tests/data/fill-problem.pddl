@@ -1,0 +1,3 @@
+(define (problem fill1) (:domain fill)
+(:init (= (level) 0))
+(:goal (done)))
