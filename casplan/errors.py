@@ -22,7 +22,14 @@ class CasplanError(Exception):
 
 
 class UnsupportedError(CasplanError):
-    """Valid PDDL+ that casplan does not handle (yet)."""
+    """Valid PDDL+ that casplan does not handle (yet). Ground expressions carry
+    no positions: the encoder locates the message at the definition of the
+    operator being encoded, or of ``source`` (its ASP term) where the error
+    names it."""
+
+    def __init__(self, message: str, location: str | None = None, source: str | None = None):
+        super().__init__(message, location)
+        self.source = source
 
 
 def warn(message: str, location: str | None = None) -> None:

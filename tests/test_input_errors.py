@@ -238,3 +238,32 @@ def test_fact_without_arguments_names_the_only_objects_of_its_types(tmp_path, ca
     two = PROBLEM.replace("t1 - tank", "t1 t2 - tank").replace("(available t1)", "(available)")
     path, e = problem_error(tmp_path, two)
     check(e, path, 3, 10, "wrong number of arguments for predicate 'available': expected 1, found 0")
+
+
+@pytest.mark.parametrize("folder, line, col, words", [
+    ("intercept", 53, 5, ["the comparison", "is not linear"]),                 # (:action tackle
+    ("drive", 22, 1, ["the effect (increase (traveltime car)", "is not linear"]),  # (:action drive
+    ("tanks-torricelli", 6, 1, ["the duration constraint", "is not linear"]),   # (:durative-action
+])
+def test_unsupported_ground_construct_names_its_schema(folder, line, col, words):
+    """What only the encoder finds unsupported (ground expressions have no
+    positions) is reported at the definition of the action it is in."""
+    from casplan.encode.facts import encode
+    from casplan.task import load_task
+    from tests.corpus import BENCHMARKS
+    domain = str(BENCHMARKS / folder / "domain.pddl")
+    task = load_task(domain, str(BENCHMARKS / folder / "p01.pddl"))
+    with pytest.raises(UnsupportedError) as info:
+        encode(task)
+    check(info.value, domain, line, col, *words)
+
+
+def test_unsupported_goal_is_reported_in_the_problem(tmp_path):
+    from casplan.encode.facts import encode
+    from casplan.task import load_task
+    problem = write(tmp_path, "p.pddl", PROBLEM.replace("(:goal (generator-ran))",
+                                                        "(:goal (> (* (fuel g) (fuel g)) 4))"))
+    with pytest.raises(UnsupportedError) as info:
+        encode(load_task(write(tmp_path, "d.pddl", DOMAIN), problem))
+    assert info.value.location == problem
+    assert "is not linear" in info.value.message

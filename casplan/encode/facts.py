@@ -97,10 +97,12 @@ def constant_rate_scales(flows: FlowModel, overlapping: frozenset[str] = frozens
 def encode(task: Task, options: Options = Options()) -> Encoding:
     """The facts describing ``task`` (UnsupportedError, located at the domain
     file, for what the encoding cannot express)."""
+    writer = _FactWriter(task, options)
     try:
-        return _FactWriter(task, options).run()
+        return writer.run()
     except UnsupportedError as error:
-        error.location = error.location or task.domain_file
+        error.location = (error.location or writer.locations.get(error.source or writer.current)
+                          or task.domain_file)
         raise
 
 
@@ -118,6 +120,9 @@ class _FactWriter:
         self.sources: dict[str, tuple] = {}   # term -> rates, of durative actions and processes
         self.overlapping: set[str] = set()      # durative actions whose copies may overlap
         self.pieces: dict[str, tuple[str, ...]] = {}   # process or event term -> its parts' terms
+        # for messages: the term of what is being encoded, and where each is defined
+        self.current: str | None = None
+        self.locations: dict[str, str] = {}
 
     def run(self) -> Encoding:
         task = self.task
@@ -144,7 +149,7 @@ class _FactWriter:
 
         out.append("% instantaneous actions")
         for a in task.actions:
-            term = self.names.ground(a.name)
+            term = self.encoding(a)
             if not self.require("pre", term, a.precondition):
                 continue
             out.append(f"action({term}).")
@@ -156,7 +161,7 @@ class _FactWriter:
         out.append("% durative actions (overlaps: copies may run at once)")
         overlaps = {id(d) for d in overlapping(task)}
         for d in task.durative_actions:
-            term = self.names.ground(d.name)
+            term = self.encoding(d)
             start, end = f"start({term})", f"end({term})"
             if not (self.require("pre", start, d.at_start) and self.require("pre", end, d.at_end)):
                 continue
@@ -181,6 +186,8 @@ class _FactWriter:
                 if self.conds.must(term, literals):
                     out.append(f"process({term}).")
                     self.sources[term] = p.rates
+                    self.locations[term] = self.locations[self.current]
+        self.current = None
 
         out.append("% continuous change: contributions of sources to fluents")
         overlapping_terms = frozenset(self.overlapping)
@@ -202,6 +209,7 @@ class _FactWriter:
                     self.effect(term, e.effect)
                     happenings[term] = (e.precondition, e.effect)
 
+        self.current = None
         out.append("% timed initial literals")
         for k, til in enumerate(sorted(task.timed_literals, key=lambda t: t.time)):
             term = f"til({k})"
@@ -210,10 +218,16 @@ class _FactWriter:
             happenings[term] = (None, til.effect)
 
         out.append("% invariants and goal")
-        for pred, cond in [("invariant", inv.condition) for inv in task.invariants] + [("goal", task.goal)]:
+        self.locations["goal"] = task.problem_file
+        for inv in task.invariants:
+            self.locations[inv.name] = self.task.positions.get(inv.name.split()[0])
+        for pred, name, cond in [("invariant", inv.name, inv.condition) for inv in task.invariants] \
+                + [("goal", "goal", task.goal)]:
+            self.current = name
             ident = self.conds.condition(cond)
             if ident is not None:
                 out.append(f"{pred}({ident}).")
+        self.current = None
 
         out.append("% happenings that interfere")
         out.extend(f"mutex({a},{b})." for a, b in mutex_pairs(happenings))
@@ -230,12 +244,18 @@ class _FactWriter:
         return Encoding(task, self.options, facts, self.operators, self.conds, flows,
                         pieces=self.pieces, step_parts=tuple(p for p, used in needed.items() if used))
 
+    def encoding(self, op) -> str:
+        """The term of ``op``, which is being encoded now (for messages)."""
+        term = self.current = self.names.ground(op.name)
+        self.locations[term] = self.task.positions.get(op.schema)
+        return term
+
     # ------------------------------------------------------------------ parts
 
     def parts(self, op) -> list[tuple[str, list]]:
         """The terms a process or event is encoded as, with their conjunctive
         conditions (ConditionFacts.pieces); several are noted in ``pieces``."""
-        term = self.names.ground(op.name)
+        term = self.encoding(op)
         found = self.conds.pieces(term, op.precondition)
         if len(found) > 1:
             self.pieces[term] = tuple(t for t, _ in found)

@@ -92,7 +92,8 @@ def encode_flows(sources: dict[str, tuple[Rate, ...]], fluent_class: dict[Fluent
     for term, rs in sources.items():
         for r in rs:
             if uses_duration(r.rate):
-                raise UnsupportedError(f"the rate of change {r} of ({term}) refers to ?duration")
+                raise UnsupportedError(f"the rate of change {r} of ({term}) refers to ?duration",
+                                       source=term)
         rates[term] = total_rates(rs)
     model.sources = rates
     drivers: dict[Fluent, set[str]] = {}
@@ -212,7 +213,7 @@ def _contexts(model: FlowModel, term: str, fluent: Fluent, rate: Expr,
     if len(others) > MAX_CONTEXT_SOURCES:
         raise UnsupportedError(f"the rate {rate} of ({term}) on {fluent} depends on "
                                f"{len(others)} other sources; at most {MAX_CONTEXT_SOURCES} "
-                               "are supported")
+                               "are supported", source=term)
     found = []
     for size in range(len(others) + 1):
         for present in combinations(others, size):
@@ -233,7 +234,7 @@ def _contexts(model: FlowModel, term: str, fluent: Fluent, rate: Expr,
                         if bad:
                             raise UnsupportedError(f"the rate {rate} of ({term}) on {fluent} has "
                                                    f"no closed form and uses {bad}, which the "
-                                                   "discretised flows cannot express")
+                                                   "discretised flows cannot express", source=term)
                 found.append(Context(len(model.contexts) + len(found), term, fluent, own,
                                      present, tuple(s for s in others if s not in present),
                                      system, poly, tuple(copies.items())))

@@ -280,7 +280,9 @@ class Grounder:
             actions=tuple(actions), durative_actions=tuple(durative), processes=tuple(processes),
             events=tuple(events), invariants=tuple(invariants), timed_literals=tils,
             goal=goal, metric=metric, static_values=self.static_values,
-            static_true=self.static_true, instantiate=self.instantiate)
+            static_true=self.static_true, instantiate=self.instantiate,
+            positions={s.name: str(s.position) for s in (*d.actions, *d.processes, *d.events,
+                                                         *d.durative_actions, *d.constraints, *p.constraints)})
         return task
 
     def _init_atoms(self) -> set[Atom]:

@@ -162,6 +162,9 @@ class Task:
     # grounds an action the grounder pruned (a plan may still name it):
     # instantiate(schema, args) -> Action | DurativeAction, raises CasplanError
     instantiate: Callable | None = None
+    # where each schema (action, process, event, :constraint) is defined, by
+    # name: for messages about what a later stage cannot handle in it
+    positions: dict[str, str] = field(default_factory=dict)
 
     def operators(self) -> Iterator:
         yield from self.actions
