@@ -1,6 +1,10 @@
-"""Discretised flows: the contribution of a context that has no closed form.
+"""Discretised flows: the contribution of a context that has no polynomial closed form.
 
-Over a step of duration dt the context's fluents follow x' = F(x); the step is
+When the context's fluents have closed forms and the rate along them is a
+polynomial in the time plus multiples of sin, cos or exp of an argument linear
+in it (a heading that turns at a constant rate; casplan.task.dynamics), the
+contribution is that integral, exact, and the step is not split. Otherwise,
+over a step of duration dt the context's fluents follow x' = F(x); the step is
 split into m sub-steps of h = dt/m, and h is bounded by a length H (so that an
 explicit method stays stable and close: the search would otherwise use the
 error of a long sub-step to its advantage). When those fluents have closed forms and
@@ -13,17 +17,19 @@ contributions to it agree. Sub-step states and the contribution are variables
 of their own (the states shared by contexts with the same fluents and active
 sources): substituted into each other, their polynomials would double in
 degree at every sub-step and every step. A division or square root gets an
-auxiliary variable (w*b = a; w^2 = a, w >= 0), so that every constraint is a
-polynomial for Z3. The planner halves H and doubles m (so that steps may stay
-as long) when the validator rejects a plan that used a discretised step
-(``refine``).
+auxiliary variable (w*b = a; w^2 = a, w >= 0); a sin, cos, exp or log one for
+its argument (u = a) and a call of it (casplan.solve.polynomial.call), which
+only the numerical solver evaluates: these contexts are approximate, and
+their systems never go to Z3. The planner halves H and doubles m (so that
+steps may stay as long) when the validator rejects a plan that used a
+discretised step (``refine``).
 """
 from __future__ import annotations
 
 from fractions import Fraction
 
 from ..encode.flows import Context, FlowModel
-from ..task.dynamics import closed_form
+from ..task.dynamics import TIME, antiderivative, closed_form
 from ..task.expr import Fluent
 from . import polynomial as P
 from .polynomial import Poly
@@ -66,14 +72,7 @@ class Approximation:
                  at: str) -> list[tuple[Poly, str, str | None]]:
         """The constraints ``(poly, op, variable it defines)`` of context ``ctx``
         over a step (or part of one) of the given duration."""
-        m = self.substeps
-        h = P.scale(duration, Fraction(1, m))
-        out: list[tuple[Poly, str, str | None]] = [(P.add(h, P.constant(self.length), Fraction(-1)),
-                                                    LE, None)]
-        drivers = frozenset(s for s in (ctx.source, *ctx.present)
-                            if self.flows.sources[s].keys() & ctx.rates.keys())
-        key = (frozenset(ctx.rates), drivers, at)          # what the states follow
-        ident = self.names.setdefault(key, len(self.names))
+        out: list[tuple[Poly, str, str | None]] = []
 
         def auxiliary(op: str, args: list[Poly]) -> Poly:
             name = f"x(w,{ctx.ident},{at},{len(out)})"
@@ -83,15 +82,30 @@ class Approximation:
             elif op == "sqrt":
                 out.append((P.add(P.mul(w, w), args[0], Fraction(-1)), EQ, name))
                 out.append((w, GE, None))
-            else:
-                raise ValueError(f"no polynomial form for {op}")
+            else:                       # sin, cos, exp, log, ...: evaluated numerically
+                out.append((P.add(w, args[0], Fraction(-1)), EQ, name))
+                return P.call(op, name)
             return w
+
+        flows = closed_form(ctx.rates)
+        exact = antiderivative(ctx.rate, flows) if flows is not None else None
+        if exact is not None:
+            # the integral itself: no sub-steps, so no bound on the step either
+            contribution = P.of_expr(exact, {**start, TIME: duration}, auxiliary)
+            out.append((P.add(P.variable(target), contribution, Fraction(-1)), EQ, target))
+            return out
+        m = self.substeps
+        h = P.scale(duration, Fraction(1, m))
+        out.append((P.add(h, P.constant(self.length), Fraction(-1)), LE, None))
+        drivers = frozenset(s for s in (ctx.source, *ctx.present)
+                            if self.flows.sources[s].keys() & ctx.rates.keys())
+        key = (frozenset(ctx.rates), drivers, at)          # what the states follow
+        ident = self.names.setdefault(key, len(self.names))
 
         def rate(state: dict[Fluent, Poly]) -> Poly:
             return P.of_expr(ctx.rate, state, auxiliary)
 
         total: Poly = {}
-        flows = closed_form(ctx.rates)
         if flows is not None:
             def state(t: Poly) -> dict[Fluent, Poly]:
                 return {**start, **{f: P.of_flow(flow, t, start) for f, flow in flows.items()}}

@@ -5,16 +5,20 @@ word on the plan), so an exact solution is not needed, while Z3's nlsat, whose
 cost grows steeply with the number of variables in non-linear constraints,
 often cannot decide a few chained discretised steps within seconds. Here the
 variables that the residual's kept equalities define (sub-step states,
-auxiliary quotients, contributions) are computed forward from the others
-("shooting"), which are mostly the end times of the steps, and a damped
-Gauss-Newton method (Levenberg-Marquardt, with a finite-difference Jacobian)
-moves those free variables until every equality holds to within 1e-9 (far
-below the validator's slack of 1e-4) and every inequality holds. Inequalities
-are aimed at with a margin relative to their bound: one-sided residuals that are just met
-have no gradient, so the method stalls between them; and a discretised flow
-that ends on a bound has no room left for its error (the caller passes a
-larger margin then). A pair of opposite inequalities counts as an equality.
-It starts from a solution of the linear constraints. When it fails, nothing is proven: the caller only
+auxiliary quotients, sines and exponentials, contributions) are computed
+forward from the others ("shooting"), which are mostly the end times of the
+steps, and a damped Gauss-Newton method (Levenberg-Marquardt, with a
+finite-difference Jacobian) moves those free variables until every equality
+holds to within 1e-9 (far below the validator's slack of 1e-4) and every
+inequality holds. Inequalities are aimed at with a margin relative to their
+bound: one-sided residuals that are just met have no gradient, so the method
+stalls between them; and a discretised flow that ends on a bound has no room
+left for its error (the caller passes a larger margin then). The margin never
+takes more than a quarter of the room between the bounds on one expression
+(``_margins``). A pair of opposite inequalities counts as an equality. It
+starts from a solution of the linear constraints, and when it fails from
+there, tries again with its iterates kept inside the linear inequalities over
+the free variables that hold there (``_fences``). When it fails, nothing is proven: the caller only
 skips the assignment for the current search.
 """
 from __future__ import annotations
@@ -22,6 +26,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
+from ..task.expr import _apply_float
 from . import polynomial as P
 from .polynomial import Poly
 from .system import EQ, LE
@@ -43,8 +48,7 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
                   - defined)
     index = {x: i for i, x in enumerate(free + [x for x, _ in order])}
     steps = [(index[x], _compile_definition(x, p, index)) for x, p in order]
-    checks = [(_compile(p, index), op, margin * max(1.0, abs(float(p.get(P.ONE, 0)))))
-              for p, op in rest]
+    checks = [(_compile(p, index), op, inside) for (p, op), inside in zip(rest, _margins(rest, margin))]
 
     def residuals(point: list[float], aim: bool = True) -> list[float] | None:
         env = point + [0.0] * len(steps)
@@ -70,37 +74,48 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
         return final is not None and not any(abs(v) > TOLERANCE if op == EQ else v != 0.0
                                              for v, (_, op, _) in zip(final, checks))
 
-    x = [float(start.get(v, 0)) for v in free]
-    r = residuals(x)
-    if r is None:
-        return None
-    damping = 1e-3
-    # on to the margins: a point just on a bound (a fuel level of exactly 0
-    # where its curve has its minimum) tips over in the validator's floats
-    for _ in range(ITERATIONS):
-        if max(map(abs, r), default=0.0) <= TOLERANCE:
-            break
-        jacobian = []
-        for j in range(len(x)):
-            h = 1e-7 * max(1.0, abs(x[j]))
-            moved = x[:j] + [x[j] + h] + x[j + 1:]
-            rj = residuals(moved)
-            if rj is None:
-                return None
-            jacobian.append([(a - b) / h for a, b in zip(rj, r)])
-        cost = sum(v * v for v in r)
-        while damping < 1e12:
-            step = _lm_step(jacobian, r, damping)
-            trial = [a + b for a, b in zip(x, step)]
-            rt = residuals(trial)
-            if rt is not None and sum(v * v for v in rt) < cost:
-                x, r = trial, rt
-                damping = max(damping / 4, 1e-12)
+    def descend(x: list[float], r: list[float], fences) -> list[float] | None:
+        """Levenberg-Marquardt from ``x``, every iterate kept inside ``fences``."""
+        damping = 1e-3
+        # on to the margins: a point just on a bound (a fuel level of exactly 0
+        # where its curve has its minimum) tips over in the validator's floats
+        for _ in range(ITERATIONS):
+            if max(map(abs, r), default=0.0) <= TOLERANCE:
                 break
-            damping *= 8
-        else:
-            break
-    if not accepted(x):
+            jacobian = []
+            for j in range(len(x)):
+                h = 1e-7 * max(1.0, abs(x[j]))
+                moved = x[:j] + [x[j] + h] + x[j + 1:]
+                rj = residuals(moved)
+                if rj is None:
+                    return None
+                jacobian.append([(a - b) / h for a, b in zip(rj, r)])
+            cost = sum(v * v for v in r)
+            while damping < 1e12:
+                step = _lm_step(jacobian, r, damping)
+                trial = _project(fences, [a + b for a, b in zip(x, step)])
+                rt = residuals(trial)
+                if rt is not None and sum(v * v for v in rt) < cost:
+                    x, r = trial, rt
+                    damping = max(damping / 4, 1e-12)
+                    break
+                damping *= 8
+            else:
+                break
+        return x if accepted(x) else None
+
+    x0 = [float(start.get(v, 0)) for v in free]
+    r0 = residuals(x0)
+    if r0 is None:
+        return None
+    # free first, then fenced: fenced iterates stall more often (car-nonlinear
+    # p01: 81 s against 5 s), but free ones can leave for a basin that is
+    # never left (hasp p08: a turn of negative duration)
+    x = descend(x0, r0, [])
+    if x is None:
+        fences = _fences(rest, free, x0)
+        x = descend(x0, r0, fences) if fences else None
+    if x is None:
         return None
     env = x + [0.0] * len(steps)
     for i, f in steps:
@@ -126,10 +141,83 @@ def _equalities(constraints: list[tuple[Poly, str]]) -> list[tuple[Poly, str]]:
     return out
 
 
+def _margins(rest: list[tuple[Poly, str]], margin: float) -> list[float]:
+    """How far inside each constraint of ``rest`` to aim: ``margin`` times its
+    bound (at least ``margin``), but at most a quarter of the room that the
+    other bounds on the same expression leave. A condition's bound with its
+    slack and its exact form next to it (demand - supply >= -1e-4 at the end
+    of a step, <= 0 at the start of the next) leave 1e-4, and aims wider than
+    that pull the method off the equality between them (planetary-lander p01:
+    every candidate failed so, the valid plan's among them)."""
+    def key(p: Poly) -> tuple[frozenset, Fraction]:
+        """The expression of ``p`` up to its constant, scaled to a leading coefficient of 1."""
+        terms = {m: c for m, c in p.items() if m}
+        lead = terms[min(terms)] if terms else Fraction(1)
+        return frozenset((m, c / lead) for m, c in terms.items()), lead
+    low: dict[frozenset, float] = {}
+    high: dict[frozenset, float] = {}
+    keys = []
+    for p, op in rest:
+        k, lead = key(p)
+        keys.append((k, lead))
+        bound = float(-p.get(P.ONE, 0) / lead)      # p op 0 as expression op' bound
+        if op == EQ or (op == LE) == (lead < 0):     # expression >= bound
+            low[k] = max(low.get(k, -math.inf), bound)
+        if op == EQ or (op == LE) == (lead > 0):     # expression <= bound
+            high[k] = min(high.get(k, math.inf), bound)
+    out = []
+    for (p, op), (k, lead) in zip(rest, keys):
+        room = max(0.0, high.get(k, math.inf) - low.get(k, -math.inf)) * abs(float(lead))
+        out.append(min(margin * max(1.0, abs(float(p.get(P.ONE, 0)))), room / 4))
+    return out
+
+
+def _fences(rest: list[tuple[Poly, str]], free: list[str], x: list[float]):
+    """The inequalities of ``rest`` that are linear in the free variables
+    alone and hold at ``x``, as (a, c) for a . x + c >= 0: mostly the order
+    of the steps' end times, which a Gauss-Newton step far from the solution
+    trades for a position (a heading turned back by a negative duration)."""
+    position = {v: i for i, v in enumerate(free)}
+    out = []
+    for p, op in rest:
+        if op == EQ or P.degree(p) > 1 or not P.variables(p) <= position.keys():
+            continue
+        sign = -1.0 if op == LE else 1.0
+        a = [0.0] * len(free)
+        for mono, c in p.items():
+            if mono:
+                a[position[mono[0][0]]] = sign * float(c)
+        c = sign * float(p.get(P.ONE, 0))
+        if any(a) and sum(u * v for u, v in zip(a, x)) + c >= 0:
+            out.append((a, c))
+    return out
+
+
+def _project(fences, x: list[float]) -> list[float]:
+    """``x`` moved back onto each fence it crossed (alternating projections,
+    a few sweeps: the fences form a convex set, which holds the start)."""
+    for _ in range(50):
+        crossed = False
+        for a, c in fences:
+            g = sum(u * v for u, v in zip(a, x)) + c
+            if g < 0:
+                crossed = True
+                k = -g / sum(u * u for u in a) * (1 + 1e-12)
+                x = [v + k * u for u, v in zip(a, x)]
+        if not crossed:
+            break
+    return x
+
+
 def _forward(constraints) -> list[tuple[str, Poly]] | None:
     """The kept definitions in an order in which each reads only variables
-    defined before it (or free ones); None if they are circular."""
+    defined before it (or free ones); None if they are circular. A call
+    (casplan/solve/polynomial.py) is defined by the variable it reads."""
     definitions = {x: p for p, _, _, x in constraints if x is not None}
+    for p, *_ in constraints:
+        for y in P.variables(p):
+            if P.called(y):
+                definitions[y] = P.variable(P.called(y)[1])
     order, done, visiting = [], set(), set()
 
     def visit(x: str) -> bool:
@@ -161,7 +249,11 @@ def _compile(p: Poly, index: dict[str, int]):
 
 def _compile_definition(x: str, p: Poly, index: dict[str, int]):
     """``x`` from ``p = 0``: linear in x (c*x + r = 0, c possibly a polynomial)
-    or a square (x^2 + r = 0, the non-negative root)."""
+    or a square (x^2 + r = 0, the non-negative root); a call from the variable
+    ``p`` it reads."""
+    if P.called(x):
+        op, i = P.called(x)[0], index[P.called(x)[1]]
+        return lambda e: _apply_float(op, [e[i]])
     linear, square, rest = {}, False, {}
     for mono, c in p.items():
         power = dict(mono).get(x, 0)
