@@ -120,6 +120,7 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
             on_progress(p)
 
     refinements = {"checkpoint": 0, "discretise": 0, "forbid": 0}
+    seen: dict = {}          # where unforeseen switches got checkpoints (expansion.refinement)
 
     def result(found, status, steps, message="", report=None, flows="exact") -> Result:
         return Result(found, status, steps, message, progress, times, report, refinements, flows,
@@ -155,7 +156,7 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
             note(Progress(steps, f"rejected ({report.category}: {report.message})", ground,
                           solve_time, statistics()))
             started = time.perf_counter()
-            step = refinement(encoding, answer, report, len(progress))
+            step = refinement(encoding, answer, report, len(progress), seen)
             if step.kind == "discretise" and not solver.approximation.refine():
                 step = forbid(encoding, answer, len(progress))
             refinements[step.kind] += 1

@@ -49,10 +49,11 @@ def test_only_actions_that_do_not_exclude_themselves_overlap():
     assert "overlaps(falling)." not in encode(descent).facts
 
 
-def test_copies_of_non_linear_sources_are_bounded():
+def test_copies_are_bounded():
     descent = load_task(BENCHMARKS / "descent" / "domain.pddl", BENCHMARKS / "descent" / "p18.pddl")
-    flows = encode(descent).flows
-    assert "max_copies(thrust,2)." in flows.lines
+    encoding = encode(descent)
+    flows = encoding.flows
+    assert "max_copies(thrust,2)." in encoding.facts
     # thrust's own flow and falling's flow with thrust: once per number of thrusts
     copies = sorted((c.source, c.copies) for c in flows.contexts.values() if c.copies)
     assert copies == [("falling", (("thrust", 1),)), ("falling", (("thrust", 2),)),

@@ -95,9 +95,11 @@ def test_no_plan_is_reported_quickly(tmp_path):
     text = re.sub(r"\(capacity gen\)\s+1000", "(capacity gen) 5", (folder / "p01.pddl").read_text())
     assert "(capacity gen) 5" in text
     problem.write_text(text)
-    done = casplan("plan", folder / "domain.pddl", problem, "--max-steps", 5, "--time-limit", 20)
+    # the default bound, within a time limit far above the few seconds it takes:
+    # copies of `generate` may overlap, and each further copy widens the search
+    done = casplan("plan", folder / "domain.pddl", problem, "--time-limit", 60)
     assert done.returncode == 1
-    assert "no plan with at most 5 steps" in done.stderr and done.stdout == ""
+    assert "no plan with at most 40 steps" in done.stderr and done.stdout == ""
 
 
 def test_command_line(tmp_path):

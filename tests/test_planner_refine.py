@@ -56,3 +56,31 @@ def test_other_rejections_forbid_the_candidate():
     solver.refine(step.text, step.parts)
     status, answer = solver.solve(30)[:2]
     assert status == "unsat" or extract(encoding, answer) != before
+
+
+def test_a_switch_near_the_start_of_a_discretised_step_gets_checkpoints_first():
+    """Just before the end of a discretised step an unforeseen switch is the
+    flow's error (refine the discretisation); just after its start it gets
+    checkpoints, unless that step already had some there for it (descent p17)."""
+    from casplan.encode.expansion import _flow_error
+    seen = {}
+    assert _flow_error((3, Fraction(999, 1000) - Fraction(1, 100), "crash"), seen)
+    assert not _flow_error((3, Fraction(7, 1000), "crash"), seen)
+    assert not _flow_error((3, Fraction(1, 2), "crash"), seen)
+    seen[(3, "crash")] = [Fraction(7, 1000)]
+    assert _flow_error((3, Fraction(6, 1000), "crash"), seen)
+    assert not _flow_error((2, Fraction(6, 1000), "crash"), seen)
+
+
+def test_exactly_integrated_contexts_are_not_discretised():
+    """A rate that has an antiderivative along closed-form flows (approximate.py)
+    gets no sub-steps: refining them would change nothing for a plan."""
+    from casplan.encode.expansion import _discretised
+    from casplan.encode.flows import Context
+    from casplan.task.expr import Fluent, Op
+    x, k = Fluent("x", ()), Fluent("k", ())
+    def context(rate, rates):
+        return Context(0, "s", x, rate, (), (), rates, None)
+    slow = Op("/", (num(40), k))                   # k constant: 40/k times the duration
+    assert not _discretised(context(slow, {}))
+    assert _discretised(context(Op("/", (num(40), x)), {x: Op("/", (num(40), x))}))

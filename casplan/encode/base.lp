@@ -109,7 +109,9 @@ open(D,S,t) :- inprogr(D,S,t), not ends(D,S,t).
 active(D,t) :- inprogr(D,_,t).
 % copies(X,t,K): the source X (durative action or process) is active in step t
 % with K copies in progress, and its rates count K times; max_copies(D,M):
-% at most M at once (a non-linear context is needed for each number)
+% at most M at once (a non-linear context is needed for each number, and each
+% further copy widens the search: with no bound, proving that generator-linear
+% with a shrunk capacity has no plan within 40 steps took minutes, 3 s with 2)
 copies(X,t,1) :- active(X,t), not overlaps(X).
 copies(D,t,K) :- overlaps(D), active(D,t), K = #count{ S : inprogr(D,S,t) }.
 :- copies(D,t,K), max_copies(D,M), K > M.

@@ -16,6 +16,18 @@ on them (``#program expansion`` in base.lp; paper, section 4). A rejection of
 a plan whose flows were discretised refines the discretisation instead
 (``discretise``), and any other rejection forbids the candidate's happenings,
 so that the search moves on.
+
+In a discretised step, an event or switch just before the step's end is the
+flow's error at the end (the true flow crossed where the approximate one did
+not): checkpoints there would change nothing, the discretisation is refined.
+One just after the step's start is mostly a real crossing (descent p17: a
+second thrust starts as the lander is 1.7 m above the ground; it rises 60 m
+further before the thrusts turn it back), and gets checkpoints like any
+other; only when the same step crosses there again after those checkpoints
+(``seen``) is it taken for the flow's error and the discretisation refined.
+A context whose contribution is integrated exactly (approximate.py:
+``antiderivative``, no sub-steps) is not discretised: a finer resolution
+changes nothing for it.
 """
 from __future__ import annotations
 
@@ -24,6 +36,7 @@ from fractions import Fraction
 from .facts import Encoding
 from .names import rational
 from ..record import field, record
+from ..task.dynamics import antiderivative, closed_form
 
 EDGE = Fraction(1, 1000)    # fractions this close to a step's ends are its ends
 # Checkpoints for an event or process switch the candidate did not foresee: at
@@ -41,9 +54,12 @@ class Refinement:
     parts: list = field(default_factory=list)
 
 
-def refinement(encoding: Encoding, answer, report, count: int) -> Refinement:
+def refinement(encoding: Encoding, answer, report, count: int,
+               seen: dict | None = None) -> Refinement:
     """What to add for refinement number ``count`` after ``report`` rejected ``answer``
-    (its checkpoints are numbered from ``count * POINTS``)."""
+    (its checkpoints are numbered from ``count * POINTS``); ``seen`` (kept by the
+    caller across refinements): (step, event or process) -> the fractions of the
+    unforeseen switches that got checkpoints."""
     part = f"refinement_{count}"
     first = count * POINTS
     steps = _steps(answer)
@@ -57,8 +73,10 @@ def refinement(encoding: Encoding, answer, report, count: int) -> Refinement:
                           [(part, []), ("expansion", [first, step])])
     point = _unforeseen(encoding, report, steps)
     approximate = _approximate_steps(encoding, answer)
-    if point is not None and not (point[0] in approximate and _near_end(point[1])):
+    if point is not None and not (point[0] in approximate and _flow_error(point, seen)):
         step, fraction, term = point
+        if seen is not None:
+            seen.setdefault((step, term), []).append(fraction)
         fractions = [fraction + (1 - fraction) * Fraction(k, POINTS) for k in range(POINTS)]
         facts = "".join(f"checkpoint_must({first + k},{t},{rational(f)}).\n"
                         for k, f in enumerate(fractions) for t in encoding.pieces.get(term, (term,)))
@@ -96,8 +114,18 @@ def _inside(steps, instant: Fraction) -> tuple[int, Fraction] | None:
     return None
 
 
-def _near_end(fraction: Fraction) -> bool:
-    return fraction < 50 * EDGE or fraction > 1 - 50 * EDGE
+NEAR = 50 * EDGE            # of an end of a discretised step: see _flow_error
+
+
+def _flow_error(point, seen: dict | None) -> bool:
+    """Whether the unforeseen switch ``point`` (step, fraction, term) of a
+    discretised step is taken for the flow's error: just before the end, or
+    just after the start where that step already had checkpoints for one."""
+    step, fraction, term = point
+    if fraction > 1 - NEAR:
+        return True
+    return fraction < NEAR and (seen is None or
+                                any(f < NEAR for f in seen.get((step, term), ())))
 
 
 def _invariant(encoding: Encoding, report, steps):
@@ -125,7 +153,17 @@ def _unforeseen(encoding: Encoding, report, steps):
 
 
 def _approximate_steps(encoding: Encoding, answer) -> set[int]:
-    """Steps in which the candidate used a discretised flow."""
+    """Steps in which the candidate used a discretised flow (not one that is
+    polynomial, nor one integrated exactly)."""
     contexts = encoding.flows.contexts
     return {a.arguments[1].number for a in answer.atoms
-            if a.name == "inflow" and not contexts[a.arguments[0].number].exact}
+            if a.name == "inflow" and _discretised(contexts[a.arguments[0].number])}
+
+
+def _discretised(ctx) -> bool:
+    """As approximate.py decides: sub-steps, unless the context's flows have
+    closed forms along which its rate has an antiderivative."""
+    if ctx.exact:
+        return False
+    flows = closed_form(ctx.rates)
+    return flows is None or antiderivative(ctx.rate, flows) is None

@@ -16,7 +16,7 @@ from ..task.expr import Fluent, linear_form, uses_duration
 from ..task.model import DurativeAction, Effect, Task
 from .cascades import refiring
 from .conditions import ConditionFacts, Linear
-from .flows import FlowModel, encode_flows
+from .flows import MAX_COPIES, FlowModel, encode_flows
 from .interference import mutex_pairs
 from .names import INT_LIMIT, Names, rational
 from .overlap import overlapping
@@ -167,7 +167,7 @@ class _FactWriter:
                 continue
             out.append(f"durative({term}).")
             if id(d) in overlaps:
-                out.append(f"overlaps({term}).")
+                out.append(f"overlaps({term}). max_copies({term},{MAX_COPIES}).")
                 self.overlapping.add(term)
             self.require("over_all", term, d.over_all)
             for dc in d.duration:

@@ -24,7 +24,8 @@ Copies of a durative action that run at once (casplan/encode/overlap.py) add
 their rates as many times: ASP multiplies constant and tracked rates by their
 number in each step (``copies(S,T,K)``), and a context also fixes how many
 copies of its sources run (``flow_copies(X,S,K)``), at most MAX_COPIES each
-(``max_copies``), since every number is a flow of its own.
+(``max_copies``, for every action that may overlap), since every number is a
+flow of its own.
 """
 from __future__ import annotations
 
@@ -40,7 +41,7 @@ from ..task.model import Rate
 from .names import rational
 
 MAX_CONTEXT_SOURCES = 6      # other sources a contribution may depend on (2^6 contexts)
-MAX_COPIES = 2               # copies at once of a durative action in a context
+MAX_COPIES = 2               # copies of a durative action at once
 
 
 @record(frozen=True, eq=False)
@@ -140,10 +141,6 @@ def encode_flows(sources: dict[str, tuple[Rate, ...]], fluent_class: dict[Fluent
                      first if len(ctx.present) + len(ctx.absent) + len(ctx.copies) == 0
                      else f"{first} with {', '.join(ctx.present) or 'no other source'}"
                           + "".join(f", {k} copies of {s}" for s, k in ctx.copies))
-    bounded = sorted({s for ctx in model.contexts.values() for s, _ in ctx.copies})
-    out.extend(f"max_copies({s},{MAX_COPIES})." for s in bounded)
-    if bounded:
-        model.kinds[f"at most {MAX_COPIES} copies at once (non-linear rates)"] = bounded
     return model
 
 
