@@ -238,3 +238,42 @@ def test_real_casplan_plan_on_a_tiny_instance(tmp_path):
     main(["bench", generator, "--time-limit", "60", "--out", str(tmp_path / "out")])
     run = read_runs(tmp_path / "out")["generator-linear", "p01", "casplan"]
     assert (run["status"], run["verdict"]) == ("solved", "valid"), run["reason"]
+
+
+def test_sigterm_stops_the_run_in_progress(tmp_path):
+    """`kill` of a bench ends it as Ctrl-C does: the planner it is running
+    (the fake casplan sleeps on car-linear p01) does not live on without its limit."""
+    import os
+    import signal
+    import subprocess
+    car = copy_problems(tmp_path, "car-linear", "p01")
+    bench = subprocess.Popen([sys.executable, "-m", "casplan", "bench", car, "--out", str(tmp_path / "out"),
+                              "--time-limit", "300", "--casplan-command", script("fake_casplan.py")],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+    def planners() -> list[int]:
+        found = []
+        for pid in filter(str.isdigit, os.listdir("/proc")):
+            try:
+                cmdline = Path(f"/proc/{pid}/cmdline").read_bytes()
+            except OSError:
+                continue
+            if b"fake_casplan.py\0plan\0" in cmdline and str(tmp_path).encode() in cmdline:
+                found.append(int(pid))
+        return found
+
+    try:
+        deadline = time.monotonic() + 30
+        while not planners() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert planners(), "the fake planner never started"
+        bench.send_signal(signal.SIGTERM)
+        assert bench.wait(timeout=30) == 128 + signal.SIGTERM
+        deadline = time.monotonic() + 5
+        while planners() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not planners()
+    finally:
+        bench.kill()
+        for pid in planners():
+            os.kill(pid, signal.SIGKILL)

@@ -8,6 +8,7 @@ Exit status: 0, or 1 when casplan printed a plan that its validator rejected."""
 from __future__ import annotations
 
 import os
+import signal
 import sys
 from pathlib import Path
 
@@ -71,6 +72,9 @@ def run(args) -> int:
     settings = Settings(mode=args.mode, steps=args.steps, time_limit=args.time_limit, jobs=args.jobs,
                         tolerance=args.tolerance, logs=Path(args.logs) if args.logs else out / "logs",
                         give_up=args.give_up, budget=args.budget)
+    # a `kill` (SIGTERM) would end this process at once and leave the run in
+    # progress going on without its time limit: it stops the runs first, as Ctrl-C does
+    signal.signal(signal.SIGTERM, _terminated)
     session = run_session(Session(settings, planners, instances))
     report.write_csv(session.runs, out / "runs.csv")
     plots = _draw(session, out, args.brief)
@@ -84,6 +88,10 @@ def run(args) -> int:
           + (f"; updated {args.results}" if args.results else ""), file=sys.stderr)
     rejected = [r for r in session.runs if r.planner == "casplan" and r.verdict == "invalid"]
     return 1 if rejected else 0
+
+
+def _terminated(signum, frame) -> None:
+    raise SystemExit(128 + signum)
 
 
 def _draw(session, out: Path, brief: bool) -> list[tuple[str, str]]:
