@@ -75,12 +75,11 @@ def test_a_switch_near_the_start_of_a_discretised_step_gets_checkpoints_first():
 def test_exactly_integrated_contexts_are_not_discretised():
     """A rate that has an antiderivative along closed-form flows (approximate.py)
     gets no sub-steps: refining them would change nothing for a plan."""
-    from casplan.encode.expansion import _discretised
     from casplan.encode.flows import Context
     from casplan.task.expr import Fluent, Op
     x, k = Fluent("x", ()), Fluent("k", ())
     def context(rate, rates):
         return Context(0, "s", x, rate, (), (), rates, None)
     slow = Op("/", (num(40), k))                   # k constant: 40/k times the duration
-    assert not _discretised(context(slow, {}))
-    assert _discretised(context(Op("/", (num(40), x)), {x: Op("/", (num(40), x))}))
+    assert not context(slow, {}).discretised
+    assert context(Op("/", (num(40), x)), {x: Op("/", (num(40), x))}).discretised

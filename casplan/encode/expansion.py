@@ -25,8 +25,8 @@ second thrust starts as the lander is 1.7 m above the ground; it rises 60 m
 further before the thrusts turn it back), and gets checkpoints like any
 other; only when the same step crosses there again after those checkpoints
 (``seen``) is it taken for the flow's error and the discretisation refined.
-A context whose contribution is integrated exactly (approximate.py:
-``antiderivative``, no sub-steps) is not discretised: a finer resolution
+A context whose contribution is integrated exactly (``Context.integral``,
+no sub-steps) is not discretised: a finer resolution
 changes nothing for it.
 """
 from __future__ import annotations
@@ -36,7 +36,6 @@ from fractions import Fraction
 from .facts import Encoding
 from .names import rational
 from ..record import field, record
-from ..task.dynamics import antiderivative, closed_form
 
 EDGE = Fraction(1, 1000)    # fractions this close to a step's ends are its ends
 # Checkpoints for an event or process switch the candidate did not foresee: at
@@ -157,13 +156,5 @@ def _approximate_steps(encoding: Encoding, answer) -> set[int]:
     polynomial, nor one integrated exactly)."""
     contexts = encoding.flows.contexts
     return {a.arguments[1].number for a in answer.atoms
-            if a.name == "inflow" and _discretised(contexts[a.arguments[0].number])}
+            if a.name == "inflow" and contexts[a.arguments[0].number].discretised}
 
-
-def _discretised(ctx) -> bool:
-    """As approximate.py decides: sub-steps, unless the context's flows have
-    closed forms along which its rate has an antiderivative."""
-    if ctx.exact:
-        return False
-    flows = closed_form(ctx.rates)
-    return flows is None or antiderivative(ctx.rate, flows) is None

@@ -30,12 +30,13 @@ flow of its own.
 from __future__ import annotations
 
 from fractions import Fraction
+from functools import cached_property
 from itertools import combinations, product
 from math import lcm
 
 from ..errors import UnsupportedError
 from ..record import field, record
-from ..task.dynamics import Poly, closed_form, integral, total_rates
+from ..task.dynamics import Poly, antiderivative, closed_form, integral, total_rates
 from ..task.expr import Expr, Fluent, Num, Op, degree, fluents_of, linear_form, uses_duration
 from ..task.model import Rate
 from .names import rational
@@ -62,6 +63,22 @@ class Context:
     @property
     def exact(self) -> bool:
         return self.poly is not None
+
+    @cached_property
+    def integral(self) -> Expr | None:
+        """The contribution in the elapsed time t in closed form with sin, cos
+        or exp (casplan.task.dynamics.antiderivative) where it is no
+        polynomial, else None."""
+        if self.poly is not None:
+            return None
+        flows = closed_form(self.rates)
+        return None if flows is None else antiderivative(self.rate, flows)
+
+    @property
+    def discretised(self) -> bool:
+        """Whether the contribution is split into sub-steps
+        (casplan/solve/approximate.py): neither polynomial nor integrated."""
+        return self.poly is None and self.integral is None
 
 
 @record

@@ -29,7 +29,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 from ..encode.flows import Context, FlowModel
-from ..task.dynamics import TIME, antiderivative, closed_form
+from ..task.dynamics import TIME, closed_form
 from ..task.expr import Fluent
 from . import polynomial as P
 from .polynomial import Poly
@@ -87,13 +87,12 @@ class Approximation:
                 return P.call(op, name)
             return w
 
-        flows = closed_form(ctx.rates)
-        exact = antiderivative(ctx.rate, flows) if flows is not None else None
-        if exact is not None:
+        if ctx.integral is not None:
             # the integral itself: no sub-steps, so no bound on the step either
-            contribution = P.of_expr(exact, {**start, TIME: duration}, auxiliary)
+            contribution = P.of_expr(ctx.integral, {**start, TIME: duration}, auxiliary)
             out.append((P.add(P.variable(target), contribution, Fraction(-1)), EQ, target))
             return out
+        flows = closed_form(ctx.rates)
         m = self.substeps
         h = P.scale(duration, Fraction(1, m))
         out.append((P.add(h, P.constant(self.length), Fraction(-1)), LE, None))
