@@ -178,7 +178,7 @@ def _solver(encoding: Encoding, options: PlannerOptions):
         from .solve.ezcsp import GenerateAndTest
         return GenerateAndTest(encoding)
     from .solve.lpx import IncrementalSolver
-    domain = "heuristics" in encoding.step_parts      # base.lp's heur and eager sections
+    domain = "#heuristic" in encoding.base      # base.lp's heur and eager sections
     return IncrementalSolver(encoding, ["--heuristic=Domain"] if domain else [])
 
 

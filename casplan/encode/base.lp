@@ -20,9 +20,10 @@
 % state(S) = what follows from the Boolean fluents of state S; step(T) = step T
 % and its happenings; check(T) = the goal and the end of the plan, switched on by
 % the external atom query(T) while T is the horizon. Parts of step T that only
-% some tasks need are grounded only for them (Encoding.step_parts): processes(T)
-% (processes and events), tils(T), estim(T), heuristics(T) and symmetry(T); each
-% costs grounding time at every step even where it has no facts.
+% some tasks need: processes(T) (processes and events), tils(T), estim(T),
+% heuristics(T) and symmetry(T). A statement costs grounding time at every step
+% even where it has no facts: the planner leaves out those whose body needs a
+% predicate the task has no facts for (casplan/encode/specialise.py).
 
 #program base.
 % An equality on a single variable is written as two inequalities throughout:

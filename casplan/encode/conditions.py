@@ -183,8 +183,11 @@ def _conjoin(a: list[Literal], b: list[Literal]) -> list[Literal] | None:
 
 class ConditionFacts:
     """Numbers conditions and linear constraints and writes their facts:
-    ``disj(C,K)``, ``pos(C,K,F)``, ``neg(C,K,F)``, ``num(C,K,L)``,
-    ``lin(L,Op,P,Q)`` and ``coef(L,N,P,Q)``."""
+    ``cond(C)``, ``disj(C,K)``, ``pos(C,K,F)``, ``neg(C,K,F)``, ``num(C,K,L)``,
+    ``lin(L,Op,P,Q)``, ``coef(L,N,P,Q)`` and (estim) ``test(L,N,Op,B)``."""
+
+    # the predicates of those facts (a refinement may add a condition later)
+    PREDICATES = ("cond", "disj", "pos", "neg", "num", "lin", "coef", "test")
 
     def __init__(self, names: Names, margin: Fraction, slack: Fraction,
                  tracked: dict[Fluent, int] | None = None):

@@ -20,6 +20,7 @@ from .flows import MAX_COPIES, FlowModel, encode_flows
 from .interference import mutex_pairs
 from .names import INT_LIMIT, Names, rational
 from .overlap import overlapping
+from .specialise import defined_names, parts, specialised
 from .symmetry import interchangeable
 from .variants import landmarks, tracked_fluents
 
@@ -29,6 +30,9 @@ VARIANTS = ("basic", "heur", "estim")
 # base.lp, in clingo's 32-bit integers): one starts per step at most, and
 # horizons stay below this (--max-steps is 40 by default)
 MAX_SUMMED_COPIES = 100
+# the predicates whose facts refinements may add after the encoding
+# (casplan/encode/expansion.py): statements of base.lp that use them stay
+LATER_FACTS = frozenset(ConditionFacts.PREDICATES) | {"checkpoint", "checkpoint_must"}
 
 
 def base_program() -> str:
@@ -63,15 +67,18 @@ class Encoding:
     terms: dict[str, str] = field(default_factory=dict)   # operator name -> term
     # a process or event with a disjunctive condition -> the terms of its parts
     pieces: dict[str, tuple[str, ...]] = field(default_factory=dict)
-    # the parts of base.lp's step(t) that this task needs besides step itself
+    # base.lp without the statements that cannot apply to this task, how many
+    # those are, and its optional parts for step t that still have some
+    base: str = ""
+    left_out: int = 0
     step_parts: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         self.terms = {op.name: term for term, op in self.operators.items()}
 
     def program(self) -> str:
-        """base.lp and the facts: the whole multi-shot program."""
-        return base_program() + "\n#program base.\n" + self.facts
+        """base.lp for this task and the facts: the whole multi-shot program."""
+        return self.base + "\n#program base.\n" + self.facts
 
 
 def constant_rate_scales(flows: FlowModel, overlapping: frozenset[str] = frozenset()) \
@@ -238,11 +245,12 @@ class _FactWriter:
                        for op in landmarks(task) for t in [self.names.ground(op.name)])
         facts = "\n".join(self.lines) + "\n% conditions and linear constraints\n" + \
             "\n".join(self.conds.take_new()) + "\n"
-        needed = {"processes": bool(task.processes or task.events), "tils": bool(task.timed_literals),
-                  "estim": bool(self.tracked), "heuristics": self.options.variant == "heur" or flows.nonlinear,
-                  "symmetry": ordered}
+        base, left_out = specialised(base_program(), defined_names(facts) | LATER_FACTS)
+        step_parts = tuple(dict.fromkeys(name for name, params, body in parts(base)
+                                         if params == ("t",) and name not in ("step", "check")
+                                         and body.strip()))
         return Encoding(task, self.options, facts, self.operators, self.conds, flows,
-                        pieces=self.pieces, step_parts=tuple(p for p, used in needed.items() if used))
+                        pieces=self.pieces, base=base, left_out=left_out, step_parts=step_parts)
 
     def encoding(self, op) -> str:
         """The term of ``op``, which is being encoded now (for messages)."""

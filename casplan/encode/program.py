@@ -10,20 +10,7 @@ from __future__ import annotations
 import re
 
 from .facts import Encoding, base_program
-
-_PART = re.compile(r"^#program\s+(\w+)(?:\(([\w,\s]*)\))?\.\s*$", re.M)
-
-
-def parts(text: str) -> list[tuple[str, tuple[str, ...], str]]:
-    """``(name, parameters, body)`` of each ``#program`` part of ``text``."""
-    found = list(_PART.finditer(text))
-    out = []
-    for match, following in zip(found, found[1:] + [None]):
-        end = following.start() if following else len(text)
-        params = tuple(p.strip() for p in (match.group(2) or "").split(",") if p.strip())
-        out.append((match.group(1), params, text[match.end():end]))
-    return out
-
+from .specialise import parts
 
 def _instantiate(body: str, param: str, value: int) -> str:
     code = "\n".join(line.split("%", 1)[0].rstrip() for line in body.splitlines())

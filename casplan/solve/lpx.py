@@ -19,7 +19,7 @@ from fractions import Fraction
 import clingo
 from clingolpx import ClingoLPXTheory
 
-from ..encode.facts import Encoding, base_program
+from ..encode.facts import Encoding
 from ..record import record
 
 
@@ -54,7 +54,7 @@ class IncrementalSolver:
         started = time.perf_counter()
         # clingo-lpx's AST rewriting leaves these programs as they are (and, run
         # for many theories in one process, crashes): the text goes in directly
-        self.control.add("base", [], base_program() + "\n#program base.\n" + encoding.facts)
+        self.control.add("base", [], encoding.program())
         self.ground([("base", []), ("state", [0])])
         self.setup_time = time.perf_counter() - started
         self.horizon = -1            # the last step grounded
