@@ -3,7 +3,8 @@
 ``dataclasses.dataclass`` compiles each generated method separately (and makes
 slotted classes twice); on casplan's roughly sixty record classes that took
 about 30 ms of every run's 130 ms start-up, measured (5 ms with ``record``).
-``record`` compiles only ``__init__``, when the first instance is made;
+``record`` makes only ``__init__``, when the first instance is made, from
+code compiled once for all classes of its shape;
 ``__eq__``, ``__hash__`` and ``__repr__`` are shared functions over the field
 values. It covers what casplan uses: fields from the class's own annotations,
 defaults, ``field(default_factory=...)``, ``frozen``, ``slots`` and ``eq``; no
@@ -12,6 +13,7 @@ inheritance of fields.
 from __future__ import annotations
 
 from operator import attrgetter
+from types import CodeType, FunctionType
 from typing import Any, Callable
 
 
@@ -88,40 +90,67 @@ def _frozen_delattr(self, name):
 
 
 _MISSING = object()
+# the code of __init__ by shape (frozen, __post_init__, which fields have a
+# default factory), over the placeholder fields _f0, _f1, ...: compiling costs
+# 40-75 microseconds a class (41 classes in a small plan: 3 ms, measured), and
+# classes of one shape differ only in names, which code.replace() changes
+_TEMPLATES: dict[tuple, CodeType] = {}
+
+
+def _template(frozen: bool, post: bool, factories: tuple[bool, ...]) -> CodeType:
+    shape = (frozen, post, factories)
+    code = _TEMPLATES.get(shape)
+    if code is None:
+        params = [f"_f{k}" for k in range(len(factories))]
+        body = []
+        for name, factory in zip(params, factories):
+            value = f"_make{name}() if {name} is _MISSING else {name}" if factory else name
+            body.append(f"    _set(self, {name!r}, {value})" if frozen else f"    self.{name} = {value}")
+        if post:
+            body.append("    self.__post_init__()")
+        namespace: dict[str, Any] = {}
+        exec("\n".join([f"def __init__(self, {', '.join(params)}):", *(body or ["    pass"])]), namespace)
+        code = _TEMPLATES[shape] = namespace["__init__"].__code__
+    return code
+
+
+def _init(names: tuple[str, ...], defaults: dict[str, Any], makers: dict[str, Callable[[], Any]],
+          frozen: bool, post: bool) -> FunctionType:
+    """``__init__(self, *names)``: a template's code with the field names put in."""
+    code = _template(frozen, post, tuple(name in makers for name in names))
+    rename = {f"_f{k}": name for k, name in enumerate(names)}
+    rename.update({f"_make_f{k}": f"_make_{name}" for k, name in enumerate(names)})
+    code = code.replace(co_varnames=tuple(rename.get(n, n) for n in code.co_varnames),
+                        co_names=tuple(rename.get(n, n) for n in code.co_names),
+                        co_consts=tuple(rename.get(c, c) if isinstance(c, str) else c
+                                        for c in code.co_consts))
+    namespace = {"_MISSING": _MISSING, "_set": object.__setattr__,
+                 **{f"_make_{name}": make for name, make in makers.items()}}
+    values = [_MISSING if name in makers else defaults.get(name, _MISSING) for name in names]
+    first = next((k for k, name in enumerate(names) if name in defaults or name in makers), len(names))
+    return FunctionType(code, namespace, "__init__", tuple(values[first:]) or None)
 
 
 def _make(cls, frozen: bool, slots: bool, eq: bool):
     names = tuple(cls.__dict__.get("__annotations__", {}))
-    namespace: dict[str, Any] = {"_MISSING": _MISSING, "_set": object.__setattr__}
-    params, body = [], []
+    defaults: dict[str, Any] = {}
+    makers: dict[str, Callable[[], Any]] = {}
     for name in names:
         default = cls.__dict__.get(name, _MISSING)
         if isinstance(default, _Factory):
-            namespace[f"_make_{name}"] = default.make
-            params.append(f"{name}=_MISSING")
-            value = f"_make_{name}() if {name} is _MISSING else {name}"
-        else:
-            if default is not _MISSING:
-                namespace[f"_default_{name}"] = default
-                params.append(f"{name}=_default_{name}")
-            elif params and "=" in params[-1]:
-                raise TypeError(f"{cls.__name__}: field {name} without a default follows one with a default")
-            else:
-                params.append(name)
-            value = name
-        body.append(f"    _set(self, {name!r}, {value})" if frozen else f"    self.{name} = {value}")
+            makers[name] = default.make
+        elif default is not _MISSING:
+            defaults[name] = default
+        elif defaults or makers:
+            raise TypeError(f"{cls.__name__}: field {name} without a default follows one with a default")
     post = "__post_init__" in cls.__dict__
-    source = [f"def __init__(self, {', '.join(params)}):", *(body or ["    pass"])]
-    if post:
-        source.append("    self.__post_init__()")
     made: list[type] = []
 
     def __init__(self, *args, **kwargs):
-        # compiled at the first instance: a run makes instances of about half
-        # of the record classes, and compiling costs 0.1 ms per class
-        exec("\n".join(source), namespace)
-        made[0].__init__ = namespace["__init__"]
-        namespace["__init__"](self, *args, **kwargs)
+        # made at the first instance: a run makes instances of about half of
+        # the record classes
+        made[0].__init__ = _init(names, defaults, makers, frozen, post)
+        made[0].__init__(self, *args, **kwargs)
 
     # defaults live in __init__; a slotted class cannot also keep them as class attributes
     attributes = {k: v for k, v in cls.__dict__.items()

@@ -55,23 +55,31 @@ def _natural(name: str) -> list:
 
 def _rename(x, swap: dict[str, str]):
     """``x`` with the objects of ``swap`` exchanged (in atoms, fluents and ground
-    operator names and arguments)."""
+    operator names and arguments); ``x`` itself where it mentions none of them."""
     if isinstance(x, (Atom, Fluent)):
-        return type(x)(x.name, tuple(swap.get(o, o) for o in x.args))
+        args = tuple(swap.get(o, o) for o in x.args)
+        return x if args == x.args else type(x)(x.name, args)
     if is_record(x):
         changes = {}
         for name in fields(x):
             value = getattr(x, name)
             if name == "args" and isinstance(value, tuple) and all(isinstance(v, str) for v in value):
-                changes[name] = tuple(swap.get(o, o) for o in value)
+                renamed = tuple(swap.get(o, o) for o in value)
+                if renamed != value:
+                    changes[name] = renamed
             elif name == "name" and hasattr(x, "schema"):
                 schema, *args = value.split()
-                changes[name] = " ".join([schema] + [swap.get(o, o) for o in args])
+                renamed = " ".join([schema] + [swap.get(o, o) for o in args])
+                if renamed != value:
+                    changes[name] = renamed
             elif name not in ("schema", "name"):
-                changes[name] = _rename(value, swap)
-        return replace(x, **changes)
+                renamed = _rename(value, swap)
+                if renamed is not value:
+                    changes[name] = renamed
+        return replace(x, **changes) if changes else x
     if isinstance(x, tuple):
-        return tuple(_rename(v, swap) for v in x)
+        renamed = tuple(_rename(v, swap) for v in x)
+        return x if all(a is b for a, b in zip(renamed, x)) else renamed
     return x
 
 

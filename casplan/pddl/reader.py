@@ -8,7 +8,6 @@ first complete form (an extra ``)`` or a stray section).
 """
 from __future__ import annotations
 
-import bisect
 import re
 from typing import Union
 
@@ -59,7 +58,8 @@ class SList:
 
 Node = Union[Sym, SList]
 
-_TOKEN = re.compile(r"\s+|;[^\n]*|\(|\)|[^\s();]+")
+# white space between the tokens is skipped by the search
+_TOKEN = re.compile(r";[^\n]*|[()]|[^\s();]+")
 
 # Real domains nest a few dozen lists deep; the parser and the grounder recurse
 # once per level, and past a few hundred levels Python's stack would overflow.
@@ -73,28 +73,22 @@ class Document:
     trailing: tuple[SList, ...]
 
 
-class _Positions:
-    """Maps a character offset to (line, column), both 1-based."""
-
-    def __init__(self, text: str):
-        self.starts = [0] + [m.end() for m in re.finditer("\n", text)]
-
-    def __call__(self, offset: int) -> tuple[int, int]:
-        line = bisect.bisect_right(self.starts, offset)
-        return line, offset - self.starts[line - 1] + 1
-
-
 def tokenize(text: str, file: str) -> list[Sym]:
     """Lower-cased tokens without whitespace and comments, then an end-of-file
     marker (text ``""``); ``? g`` becomes ``?g``."""
-    pos = _Positions(text)
     tokens: list[Sym] = []
     joined_warned = False
+    line, line_start, last = 1, 0, 0      # tokens come in order: lines are counted on
     for m in _TOKEN.finditer(text):
         word = m.group()
-        if word[0].isspace() or word[0] == ";":
+        if word[0] == ";":
             continue
-        line, col = pos(m.start())
+        start = m.start()
+        newlines = text.count("\n", last, start)
+        if newlines:
+            line += newlines
+            line_start = text.rindex("\n", last, start) + 1
+        last = start
         if tokens and tokens[-1].text == "?" and word not in ("(", ")"):
             prev = tokens.pop()
             if not joined_warned:
@@ -102,8 +96,10 @@ def tokenize(text: str, file: str) -> list[Sym]:
                 joined_warned = True
             tokens.append(Sym("?" + word.lower(), file, prev.line, prev.col))
             continue
-        tokens.append(Sym(word.lower(), file, line, col))
-    tokens.append(Sym("", file, *pos(len(text))))
+        tokens.append(Sym(word.lower(), file, line, start - line_start + 1))
+    end = len(text)
+    tokens.append(Sym("", file, line + text.count("\n", last, end),
+                      end - text.rfind("\n", 0, end)))
     return tokens
 
 
