@@ -17,6 +17,13 @@ from .errors import CasplanError
 
 COMMANDS = ("plan", "validate", "check", "encode", "bench")
 
+# argparse translates its own words ("usage:", "options", "error:") with
+# gettext, which looks for message catalogues on disk at each of the ~30 calls
+# made while a parser is built: 1 ms of every run with LANG=C.UTF-8, measured.
+# casplan's messages are English only, and so are argparse's here.
+argparse._ = lambda message: message
+argparse.ngettext = lambda singular, plural, n: singular if n == 1 else plural
+
 
 class _HelpFormatter(argparse.HelpFormatter):
     """argparse's formatter, told the terminal's width: argparse would import

@@ -17,7 +17,6 @@ import time
 from fractions import Fraction
 from typing import Callable
 
-from .encode.expansion import forbid, refinement
 from .encode.facts import VARIANTS, Encoding, Options, encode
 from .errors import UnsupportedError
 from .plan import Plan, PlanStep
@@ -156,6 +155,7 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
             note(Progress(steps, f"rejected ({report.category}: {report.message})", ground,
                           solve_time, statistics()))
             started = time.perf_counter()
+            from .encode.expansion import forbid, refinement    # (most plans need none)
             step = refinement(encoding, answer, report, len(progress), seen)
             if step.kind == "discretise" and not solver.approximation.refine():
                 step = forbid(encoding, answer, len(progress))

@@ -12,7 +12,6 @@ values of the answers it accepts.
 """
 from __future__ import annotations
 
-import threading
 import time
 from fractions import Fraction
 
@@ -113,6 +112,7 @@ class IncrementalSolver:
         if self.nonlinear is not None:
             self.nonlinear.deadline = None if timeout is None else started + timeout
         if timeout is not None:
+            import threading        # only here: importing it costs every run 0.3 ms
             timer = threading.Timer(timeout, self.control.interrupt)
             timer.start()
         try:
