@@ -124,14 +124,21 @@ def _flow_report(result) -> list[str]:
 
 
 def printed(task, found, tolerance: float) -> str:
-    """The plan text, with enough digits that the text itself is valid."""
+    """The plan text, with enough digits that the text itself is valid
+    (``found`` is: the planner validated it; a text that reads back as
+    exactly ``found`` needs no second validation)."""
     from ..errors import CasplanError
     from ..planner import format_plan
     from ..validate import read_plan, validate
     for text in (format_plan(found), found.format(12)):
-        if validate(task, read_plan(text, task), tolerance).valid:
+        written = read_plan(text, task)
+        if _steps(written) == _steps(found) or validate(task, written, tolerance).valid:
             return text
     raise CasplanError("the plan found is valid, but not once its times are printed in decimal")
+
+
+def _steps(plan) -> list[tuple]:
+    return [(s.time, s.name, s.duration) for s in plan.steps]
 
 
 def _as_json(result, text, loaded: float, total: float) -> dict:
