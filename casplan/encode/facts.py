@@ -26,10 +26,6 @@ from .variants import landmarks, tracked_fluents
 
 BASE = os.path.join(os.path.dirname(__file__), "base.lp")
 VARIANTS = ("basic", "heur", "estim")
-# copies of one durative action whose rates a net rate may sum (net_rate in
-# base.lp, in clingo's 32-bit integers): one starts per step at most, and
-# horizons stay below this (--max-steps is 40 by default)
-MAX_SUMMED_COPIES = 100
 # the predicates whose facts refinements may add after the encoding
 # (casplan/encode/expansion.py): statements of base.lp that use them stay
 LATER_FACTS = frozenset(ConditionFacts.PREDICATES) | {"checkpoint", "checkpoint_must"}
@@ -85,11 +81,11 @@ def constant_rate_scales(flows: FlowModel, overlapping: frozenset[str] = frozens
         -> dict[Fluent, int]:
     """The fluents that only constant rates change, each with the least common
     denominator of those rates (base.lp sums them as integers, ``net_rate``,
-    those of the ``overlapping`` sources once per copy)."""
+    those of the ``overlapping`` sources once per copy, MAX_COPIES at most)."""
     rates: dict[Fluent, list[tuple[Fraction, int]]] = {}
     changing: set[Fluent] = set()
     for term, per_fluent in flows.sources.items():
-        copies = MAX_SUMMED_COPIES if term in overlapping else 1
+        copies = MAX_COPIES if term in overlapping else 1
         for f, rate in per_fluent.items():
             form = linear_form(rate)
             if form is None or form[0]:

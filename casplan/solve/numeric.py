@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
-from ..task.expr import _apply_float
+from ..task.expr import apply_float
 from . import polynomial as P
 from .polynomial import Poly
 from .system import EQ, LE
@@ -253,7 +253,7 @@ def _compile_definition(x: str, p: Poly, index: dict[str, int]):
     ``p`` it reads."""
     if P.called(x):
         op, i = P.called(x)[0], index[P.called(x)[1]]
-        return lambda e: _apply_float(op, [e[i]])
+        return lambda e: apply_float(op, [e[i]])
     linear, square, rest = {}, False, {}
     for mono, c in p.items():
         power = dict(mono).get(x, 0)

@@ -82,7 +82,8 @@ def num(value) -> Num:
     return Num(Fraction(value))
 
 
-def _apply_float(op: str, args: list[float]) -> float:
+def apply_float(op: str, args: list[float]) -> float:
+    """The value of ``op`` on floats (the validator's and the numerical method's arithmetic)."""
     if op == "+":
         return sum(args)
     if op == "-":
@@ -138,7 +139,7 @@ def evaluate(expr: Expr, values: Mapping[Fluent, float], duration: float | None 
         if duration is None:
             raise KeyError("?duration")
         return duration
-    return _apply_float(expr.op, [evaluate(a, values, duration) for a in expr.args])
+    return apply_float(expr.op, [evaluate(a, values, duration) for a in expr.args])
 
 
 def compile_expr(expr: Expr, index: Mapping[Fluent, int]) -> Callable:
@@ -158,7 +159,7 @@ def compile_expr(expr: Expr, index: Mapping[Fluent, int]) -> Callable:
     if op == "*" and len(parts) == 2:
         p, q = parts
         return lambda xs, d=None: p(xs, d) * q(xs, d)
-    return lambda xs, d=None: _apply_float(op, [p(xs, d) for p in parts])
+    return lambda xs, d=None: apply_float(op, [p(xs, d) for p in parts])
 
 
 def fluents_of(expr: Expr) -> set[Fluent]:

@@ -12,7 +12,7 @@ import math
 from typing import Callable, Mapping
 
 from ..task.expr import (And, Atom, Compare, Condition, Expr, Fluent, Not, Op, Or,
-                         _apply_float, compare_values, evaluate)
+                         apply_float, compare_values, evaluate)
 
 SLACK = 1e-4
 Comparer = Callable[[Compare, float, float], bool]
@@ -45,7 +45,7 @@ def _ieee_value(expr: Expr, values, duration) -> float:
     if expr.op == "/":
         return ieee_divide(*args)
     try:
-        return _apply_float(expr.op, args)
+        return apply_float(expr.op, args)
     except OverflowError:
         return math.inf
     except (ValueError, ZeroDivisionError):
