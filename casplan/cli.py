@@ -6,14 +6,20 @@ traceback; each sub-command decides its other exit statuses.
 """
 from __future__ import annotations
 
-import argparse
 import gc
-import importlib
-import os
-import signal
-import sys
 
-from .errors import CasplanError
+# the cyclic garbage collector, run every 700 allocations by default, took
+# about 2 ms of a small plan's 80 (measured with callgrind); casplan's data are
+# trees, so it runs a hundred times less often, from the imports below on
+gc.set_threshold(70_000, 10, 10)
+
+import argparse  # noqa: E402
+import importlib  # noqa: E402
+import os  # noqa: E402
+import signal  # noqa: E402
+import sys  # noqa: E402
+
+from .errors import CasplanError  # noqa: E402
 
 COMMANDS = ("plan", "validate", "check", "encode", "bench")
 
@@ -89,10 +95,6 @@ def entry() -> None:
     process at once too (see ``_interrupted``)."""
     if sys.argv[1:2] != ["bench"]:
         signal.signal(signal.SIGINT, _interrupted)
-    # the cyclic garbage collector, run every 700 allocations by default, took
-    # about 2 ms of a small plan's 80 (measured with callgrind); casplan's data
-    # are trees, so it runs a hundred times less often
-    gc.set_threshold(70_000, 10, 10)
     status = main()
     for stream in (sys.stdout, sys.stderr):
         try:
