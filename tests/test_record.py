@@ -47,3 +47,32 @@ def test_a_record_is_not_equal_to_another_class_with_the_same_values():
         x: int
         y: int = 0
     assert Point(1, 2) != Other(1, 2)
+
+
+def test_classes_of_one_shape_keep_their_own_field_names_and_defaults():
+    """__init__ code is shared by classes of one shape, with the names put in."""
+    @record(frozen=True)
+    class Pair:
+        left: int
+        right: int = 7
+
+    @record(frozen=True)
+    class Span:
+        start: int
+        end: int = 9
+
+    @record
+    class Counted:
+        name: str
+        seen: list = field(default_factory=list)
+
+        def __post_init__(self):
+            self.seen.append(self.name)
+
+    assert (Pair(1).left, Pair(1).right, Span(2).start, Span(2).end) == (1, 7, 2, 9)
+    assert Span(end=3, start=4) == Span(4, 3) and Pair(right=1, left=2) == Pair(2, 1)
+    assert Counted("a").seen == ["a"] and Counted("b").seen == ["b"]
+    with pytest.raises(TypeError, match="start"):
+        Span()
+    with pytest.raises(TypeError, match="unexpected keyword argument 'left'"):
+        Span(left=1)

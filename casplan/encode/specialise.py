@@ -1,8 +1,8 @@
 """base.lp cut down to the statements that can apply to one task.
 
 clingo instantiates every statement of a program part at each ground call,
-whether or not its body can ever hold: about 30 microseconds a statement and
-step, measured. A task without timed literals, events, numeric effects or
+whether or not its body can ever hold: about 9 microseconds a plain statement
+and 15-50 a theory atom statement, at every step, measured. A task without timed literals, events, numeric effects or
 non-linear flows has no facts for the statements about them; on
 generator-linear 77 to 81 of base.lp's 177 statements are such, and leaving
 them out takes 25-40% off the time to parse the program and ground three steps
