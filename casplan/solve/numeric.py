@@ -18,13 +18,14 @@ takes more than a quarter of the room between the bounds on one expression
 (``_margins``). A pair of opposite inequalities counts as an equality. It
 starts from a solution of the linear constraints, and when it fails from
 there, tries again with its iterates kept inside the linear inequalities over
-the free variables that hold there (``_fences``). When it fails, nothing is proven: the caller only
+the free variables that hold there (``_fenced``). When it fails, nothing is proven: the caller only
 skips the assignment for the current search.
 """
 from __future__ import annotations
 
 import math
 from fractions import Fraction
+from operator import mul
 
 from ..task.expr import apply_float
 from . import polynomial as P
@@ -47,24 +48,18 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
     free = sorted(set().union(*(P.variables(p) for p, _ in rest), *(P.variables(p) for _, p in order))
                   - defined)
     index = {x: i for i, x in enumerate(free + [x for x, _ in order])}
-    steps = [(index[x], _compile_definition(x, p, index)) for x, p in order]
-    checks = [(_compile(p, index), op, inside) for (p, op), inside in zip(rest, _margins(rest, margin))]
+    ops = [op for _, op in rest]
+    margins = _margins(rest, margin)
+    no_margins = [0.0] * len(rest)
+    evaluate = _compile_residuals([(index[x], _definition(x, p, index)) for x, p in order],
+                                  [(_expression(p, index), op) for p, op in rest])
 
     def residuals(point: list[float], aim: bool = True) -> list[float] | None:
-        env = point + [0.0] * len(steps)
         try:
-            for i, f in steps:
-                env[i] = f(env)
-            out = []
-            for f, op, inside in checks:
-                v = f(env)
-                inside = inside if aim else 0.0
-                out.append(v if op == EQ else max(0.0, v + inside) if op == LE else min(0.0, v - inside))
+            out = evaluate(point + [0.0] * len(order), margins if aim else no_margins)
         except (ZeroDivisionError, OverflowError, ValueError):
             return None
-        if any(math.isnan(v) or math.isinf(v) for v in out):
-            return None
-        return out
+        return out if all(map(math.isfinite, out)) else None
 
     def accepted(point: list[float]) -> bool:
         """Equalities within the tolerance, inequalities with no violation at
@@ -72,10 +67,11 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
         that the validator finds, at the same checkpoint after every expansion."""
         final = residuals(point, aim=False)
         return final is not None and not any(abs(v) > TOLERANCE if op == EQ else v != 0.0
-                                             for v, (_, op, _) in zip(final, checks))
+                                             for v, op in zip(final, ops))
 
-    def descend(x: list[float], r: list[float], fences) -> list[float] | None:
-        """Levenberg-Marquardt from ``x``, every iterate kept inside ``fences``."""
+    def descend(x: list[float], r: list[float], project=None) -> list[float] | None:
+        """Levenberg-Marquardt from ``x``, every iterate moved by ``project``
+        (if given) into the fences."""
         damping = 1e-3
         # on to the margins: a point just on a bound (a fuel level of exactly 0
         # where its curve has its minimum) tips over in the validator's floats
@@ -90,12 +86,14 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
                 if rj is None:
                     return None
                 jacobian.append([(a - b) / h for a, b in zip(rj, r)])
-            cost = sum(v * v for v in r)
+            cost = sum(map(mul, r, r))
             while damping < 1e12:
                 step = _lm_step(jacobian, r, damping)
-                trial = _project(fences, [a + b for a, b in zip(x, step)])
+                trial = [a + b for a, b in zip(x, step)]
+                if project is not None:
+                    trial = project(trial)
                 rt = residuals(trial)
-                if rt is not None and sum(v * v for v in rt) < cost:
+                if rt is not None and sum(map(mul, rt, rt)) < cost:
                     x, r = trial, rt
                     damping = max(damping / 4, 1e-12)
                     break
@@ -111,15 +109,14 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
     # free first, then fenced: fenced iterates stall more often (car-nonlinear
     # p01: 81 s against 5 s), but free ones can leave for a basin that is
     # never left (hasp p08: a turn of negative duration)
-    x = descend(x0, r0, [])
+    x = descend(x0, r0)
     if x is None:
-        fences = _fences(rest, free, x0)
-        x = descend(x0, r0, fences) if fences else None
+        project = _fenced(rest, free, x0)
+        x = descend(x0, r0, project) if project else None
     if x is None:
         return None
-    env = x + [0.0] * len(steps)
-    for i, f in steps:
-        env[i] = f(env)
+    env = x + [0.0] * len(order)
+    evaluate(env, no_margins)             # fills in the defined variables
     names = free + [x for x, _ in order]
     return {name: Fraction(value) for name, value in zip(names, env)}
 
@@ -172,41 +169,36 @@ def _margins(rest: list[tuple[Poly, str]], margin: float) -> list[float]:
     return out
 
 
-def _fences(rest: list[tuple[Poly, str]], free: list[str], x: list[float]):
-    """The inequalities of ``rest`` that are linear in the free variables
-    alone and hold at ``x``, as (a, c) for a . x + c >= 0: mostly the order
-    of the steps' end times, which a Gauss-Newton step far from the solution
-    trades for a position (a heading turned back by a negative duration)."""
+def _fenced(rest: list[tuple[Poly, str]], free: list[str], x: list[float]):
+    """A projection onto the fences at ``x``, or None if there are none. The
+    fences are the inequalities of ``rest`` that are linear in the free
+    variables alone and hold at ``x``: mostly the order of the steps' end
+    times, which a Gauss-Newton step far from the solution trades for a
+    position (a heading turned back by a negative duration). The projection
+    moves a point back onto each fence it crossed (alternating projections, a
+    few sweeps: the fences form a convex set, which holds ``x``); it is
+    compiled, as it runs at every trial step."""
     position = {v: i for i, v in enumerate(free)}
-    out = []
+    lines = ["def project(x):", "    for _ in range(50):", "        crossed = False"]
     for p, op in rest:
         if op == EQ or P.degree(p) > 1 or not P.variables(p) <= position.keys():
             continue
-        sign = -1.0 if op == LE else 1.0
-        a = [0.0] * len(free)
-        for mono, c in p.items():
-            if mono:
-                a[position[mono[0][0]]] = sign * float(c)
+        sign = -1.0 if op == LE else 1.0          # a . x + c >= 0
+        a = sorted((position[mono[0][0]], sign * float(c)) for mono, c in p.items() if mono and c)
         c = sign * float(p.get(P.ONE, 0))
-        if any(a) and sum(u * v for u, v in zip(a, x)) + c >= 0:
-            out.append((a, c))
-    return out
-
-
-def _project(fences, x: list[float]) -> list[float]:
-    """``x`` moved back onto each fence it crossed (alternating projections,
-    a few sweeps: the fences form a convex set, which holds the start)."""
-    for _ in range(50):
-        crossed = False
-        for a, c in fences:
-            g = sum(u * v for u, v in zip(a, x)) + c
-            if g < 0:
-                crossed = True
-                k = -g / sum(u * u for u in a) * (1 + 1e-12)
-                x = [v + k * u for u, v in zip(a, x)]
-        if not crossed:
-            break
-    return x
+        if not a or sum(u * x[j] for j, u in a) + c < 0:
+            continue
+        lines += [f"        g = {' + '.join(f'{u!r} * x[{j}]' for j, u in a)} + {c!r}",
+                  "        if g < 0:",
+                  "            crossed = True",
+                  f"            k = -g / {sum(u * u for _, u in a)!r} * (1 + 1e-12)"]
+        lines += [f"            x[{j}] += k * {u!r}" for j, u in a]
+    if len(lines) == 3:
+        return None
+    lines += ["        if not crossed:", "            break", "    return x"]
+    namespace: dict = {}
+    exec("\n".join(lines), namespace)
+    return namespace["project"]
 
 
 def _forward(constraints) -> list[tuple[str, Poly]] | None:
@@ -237,23 +229,24 @@ def _forward(constraints) -> list[tuple[str, Poly]] | None:
     return order if all(visit(x) for x in definitions) else None
 
 
-def _compile(p: Poly, index: dict[str, int]):
+def _expression(p: Poly, index: dict[str, int]) -> str:
+    """Python source of ``p``'s value over the point ``e``."""
     terms = []
     for mono, c in p.items():
         factors = [repr(float(c))] + [f"e[{index[x]}]" + (f"**{n}" if n > 1 else "") for x, n in mono]
         terms.append("*".join(factors))
     if len(terms) > 200:            # a long chain of + nests too deep for the compiler
-        return eval("lambda e: sum((" + ", ".join(terms) + ",))")
-    return eval("lambda e: " + (" + ".join(terms) or "0.0"))
+        return "sum((" + ", ".join(terms) + ",))"
+    return "(" + (" + ".join(terms) or "0.0") + ")"
 
 
-def _compile_definition(x: str, p: Poly, index: dict[str, int]):
-    """``x`` from ``p = 0``: linear in x (c*x + r = 0, c possibly a polynomial)
-    or a square (x^2 + r = 0, the non-negative root); a call from the variable
-    ``p`` it reads."""
+def _definition(x: str, p: Poly, index: dict[str, int]) -> str:
+    """Python source of ``x`` from ``p = 0``: linear in x (c*x + r = 0, c
+    possibly a polynomial) or a square (x^2 + r = 0, the non-negative root); a
+    call from the variable ``p`` it reads."""
     if P.called(x):
         op, i = P.called(x)[0], index[P.called(x)[1]]
-        return lambda e: apply_float(op, [e[i]])
+        return f"apply_float({op!r}, [e[{i}]])"
     linear, square, rest = {}, False, {}
     for mono, c in p.items():
         power = dict(mono).get(x, 0)
@@ -263,18 +256,36 @@ def _compile_definition(x: str, p: Poly, index: dict[str, int]):
             linear[tuple(item for item in mono if item[0] != x)] = c
         else:
             square = True
-    r = _compile(rest, index)
     if square:
-        return lambda e: math.sqrt(max(0.0, -r(e)))
-    c = _compile(linear, index)
-    return lambda e: -r(e) / c(e)
+        return f"sqrt(max(0.0, -{_expression(rest, index)}))"
+    return f"-{_expression(rest, index)} / {_expression(linear, index)}"
+
+
+def _compile_residuals(definitions: list[tuple[int, str]], checks: list[tuple[str, str]]):
+    """One function ``(e, margins) -> residuals``: it fills in the defined
+    variables of the point ``e`` in order, then gives each check's value, an
+    inequality's only where it misses its bound moved ``margins[k]`` inside.
+    (One compiled function instead of one lambda per expression: the finite
+    differences evaluate it once per free variable and iteration, most of the
+    method's time, and the calls took half of it.)"""
+    lines = ["def residuals(e, m):"]
+    lines += [f"    e[{i}] = {source}" for i, source in definitions]
+    out = []
+    for k, (source, op) in enumerate(checks):
+        lines.append(f"    v{k} = {source}")
+        out.append(f"v{k}" if op == EQ else f"max(0.0, v{k} + m[{k}])" if op == LE
+                   else f"min(0.0, v{k} - m[{k}])")
+    lines.append(f"    return [{', '.join(out)}]")
+    namespace = {"apply_float": apply_float, "sqrt": math.sqrt}
+    exec("\n".join(lines), namespace)
+    return namespace["residuals"]
 
 
 def _lm_step(jacobian: list[list[float]], r: list[float], damping: float) -> list[float]:
     """Solve (J^T J + damping * diag) dx = -J^T r (J given by columns)."""
     n = len(jacobian)
-    a = [[sum(p * q for p, q in zip(jacobian[i], jacobian[j])) for j in range(n)] for i in range(n)]
-    b = [-sum(p * q for p, q in zip(jacobian[i], r)) for i in range(n)]
+    a = [[sum(map(mul, jacobian[i], jacobian[j])) for j in range(n)] for i in range(n)]
+    b = [-sum(map(mul, jacobian[i], r)) for i in range(n)]
     for i in range(n):
         a[i][i] += damping * max(a[i][i], 1e-12)
     for col in range(n):                       # Gaussian elimination, partial pivoting
