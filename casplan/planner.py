@@ -80,7 +80,8 @@ class Result:
 
 class Deadline:
     def __init__(self, seconds: float | None):
-        self.end = None if seconds is None else time.perf_counter() + seconds
+        self.began = time.perf_counter()
+        self.end = None if seconds is None else self.began + seconds
 
     def left(self) -> float | None:
         return None if self.end is None else max(0.0, self.end - time.perf_counter())
@@ -164,7 +165,14 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
                 solver.refine(step.text, step.parts)
             ground = time.perf_counter() - started
     message = f"no plan with at most {last} steps"
-    if task.processes and not deadline.passed() and solver.solve_ending_by_waiting(deadline.left()):
+    # whether waiting would reach the goal only explains the failure, and it is
+    # a search of its own at the largest horizon, which can take minutes where
+    # the planning took a second (generator-linear-patty p01): it gets as long
+    # as the planning took, at least a second, and nothing past the deadline
+    explaining = max(1.0, time.perf_counter() - deadline.began)
+    if deadline.end is not None:
+        explaining = min(explaining, deadline.left())
+    if task.processes and not deadline.passed() and solver.solve_ending_by_waiting(explaining):
         message += (f"; with {last} steps the goal is reached only by waiting after the last "
                     "happening, and a PDDL+ plan ends at its last happening (as in VAL)")
     return result(None, "bound", last, message)

@@ -78,6 +78,14 @@ def test_folders_without_a_plan_under_val_semantics(folder):
     assert waiting == (folder == "generator-linear-enhsp")
 
 
+def test_explaining_no_plan_takes_no_longer_than_the_planning():
+    """At the default bound of 40 steps, whether waiting would reach the goal is
+    a search of its own that took minutes on this problem, where planning took a
+    second: within a 60 s limit the answer is still "no plan", not a timeout."""
+    task, result = solve("generator-linear-patty", "p01")
+    assert result.status == "bound" and result.message == "no plan with at most 40 steps"
+
+
 @pytest.mark.slow
 def test_scaled_generator_32_tanks():
     assert_valid(*solve("generator-linear", "p32", root=SCALED))
