@@ -76,6 +76,7 @@ class Result:
     refinements: dict = field(default_factory=dict)   # kind -> how many
     flows: str = "exact"             # how the plan's flows were computed
     parts: dict = field(default_factory=dict)         # kind of contribution -> which
+    left_out: int = 0                # statements of base.lp that cannot apply to the task
 
 
 class Deadline:
@@ -124,7 +125,7 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
 
     def result(found, status, steps, message="", report=None, flows="exact") -> Result:
         return Result(found, status, steps, message, progress, times, report, refinements, flows,
-                      encoding.flows.kinds)
+                      encoding.flows.kinds, encoding.left_out)
 
     last = 0
     for steps in horizons(options):

@@ -117,10 +117,13 @@ def test_command_line(tmp_path):
     assert done.returncode == 0 and out.read_text() == done.stdout
     assert done.stdout.startswith("0.000: (generate gen) [1000.000]")
     assert "3 steps" in done.stderr and "times" in done.stderr
+    left_out = re.search(r"casplan: encoding: (\d+) statements of base.lp left out", done.stderr)
+    assert left_out and int(left_out.group(1)) > 0       # no events, TILs, numeric effects
     done = casplan("validate", folder / "domain.pddl", folder / "p02.pddl", out, "-t", "0.01")
     assert done.returncode == 0, done.stdout
     done = casplan("plan", folder / "domain.pddl", folder / "p02.pddl", "--json")
     assert json.loads(done.stdout)["status"] == "plan"
+    assert json.loads(done.stdout)["left_out_statements"] == int(left_out.group(1))
 
 
 def test_output_never_overwrites_an_input(tmp_path):

@@ -100,10 +100,12 @@ def _write(path: str, text: str):
 
 
 def _flow_report(result) -> list[str]:
-    """Which contributions are exact and which approximate, what refined the
-    encoding, and what the non-linear theory learned."""
-    lines = [f"contributions: {kind} ({len(items)}): {'; '.join(items)}"
-             for kind, items in result.parts.items()]
+    """What the encoding left out, which contributions are exact and which
+    approximate, what refined the encoding, and what the non-linear theory learned."""
+    lines = [f"encoding: {result.left_out} statements of base.lp left out, as no fact of "
+             "this task can make them apply"]
+    lines += [f"contributions: {kind} ({len(items)}): {'; '.join(items)}"
+              for kind, items in result.parts.items()]
     r = result.refinements
     lines.append(f"refinements: {r.get('checkpoint', 0)} expansions at checkpoints, "
                  f"{r.get('discretise', 0)} finer discretisations, "
@@ -149,7 +151,7 @@ def _as_json(result, text, loaded: float, total: float) -> dict:
                  for s in sorted(result.plan.steps, key=lambda s: s.time)]
     return {"status": result.status, "message": result.message, "steps": result.steps,
             "plan": steps, "text": text, "flows": result.flows, "contributions": result.parts,
-            "refinements": result.refinements,
+            "refinements": result.refinements, "left_out_statements": result.left_out,
             "progress": [{"steps": p.steps, "outcome": p.outcome, "ground": p.ground_time,
                           "solve": p.solve_time, **p.stats} for p in result.progress],
             "times": {"parse+ground": loaded, **result.times, "total": total}}
