@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 from fractions import Fraction
+from functools import cached_property
 from math import lcm
 
 from ..errors import UnsupportedError
@@ -63,14 +64,21 @@ class Encoding:
     terms: dict[str, str] = field(default_factory=dict)   # operator name -> term
     # a process or event with a disjunctive condition -> the terms of its parts
     pieces: dict[str, tuple[str, ...]] = field(default_factory=dict)
-    # base.lp without the statements that cannot apply to this task, how many
-    # those are, and its optional parts for step t that still have some
+    # base.lp without the statements that cannot apply to this task, and how
+    # many those are
     base: str = ""
     left_out: int = 0
-    step_parts: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         self.terms = {op.name: term for term, op in self.operators.items()}
+
+    @cached_property
+    def step_parts(self) -> tuple[str, ...]:
+        """The optional parts of ``base`` for step t (besides step and check)
+        that still have statements: the ones to ground at every step."""
+        return tuple(dict.fromkeys(name for name, params, body in parts(self.base)
+                                   if params == ("t",) and name not in ("step", "check")
+                                   and body.strip()))
 
     def program(self) -> str:
         """base.lp for this task and the facts: the whole multi-shot program."""
@@ -242,11 +250,8 @@ class _FactWriter:
         facts = "\n".join(self.lines) + "\n% conditions and linear constraints\n" + \
             "\n".join(self.conds.take_new()) + "\n"
         base, left_out = specialised(base_program(), defined_names(facts) | LATER_FACTS)
-        step_parts = tuple(dict.fromkeys(name for name, params, body in parts(base)
-                                         if params == ("t",) and name not in ("step", "check")
-                                         and body.strip()))
         return Encoding(task, self.options, facts, self.operators, self.conds, flows,
-                        pieces=self.pieces, base=base, left_out=left_out, step_parts=step_parts)
+                        pieces=self.pieces, base=base, left_out=left_out)
 
     def encoding(self, op) -> str:
         """The term of ``op``, which is being encoded now (for messages)."""
