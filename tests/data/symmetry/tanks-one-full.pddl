@@ -1,0 +1,6 @@
+; t2 is to be filled and t1 to stay empty (a numeric goal in a conjunction)
+(define (problem tanks-one-full) (:domain tanks)
+  (:objects t1 t2 t3 - tank)
+  (:init (= (level t1) 0) (= (level t2) 0) (= (level t3) 0)
+         (= (capacity t1) 2) (= (capacity t2) 2) (= (capacity t3) 2))
+  (:goal (and (>= (level t2) 2) (<= (level t1) 0))))
