@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import importlib.util
+import re
 import shlex
 import shutil
 import sys
@@ -157,6 +158,8 @@ def test_session_with_fake_planners(tmp_path, capsys):
     assert float(mine["makespan"]) == 1000 and float(mine["memory"]) > 1 and float(mine["wall"]) > 0
     assert (runs["generator-linear", "p02", "casplan"]["status"],
             runs["generator-linear", "p02", "casplan"]["reason"]) == ("unsolved", "no plan within 3 steps")
+    assert runs["generator-linear", "p02", "casplan"]["confirmed"] == "yes"
+    assert mine["confirmed"] == "" and runs["generator-linear", "p02", "enhsp"]["confirmed"] == ""
     slow = runs["car-linear", "p01", "casplan"]
     assert slow["status"] == "timeout" and 2 <= float(slow["wall"]) < 5
     for name in ("smtplan", "enhsp"):                # the peers' plans, checked by casplan's validator
@@ -191,6 +194,35 @@ def test_fixed_mode_gives_casplan_the_horizon_and_results_are_spliced(tmp_path):
     assert text.startswith("# Results\n\nThe planner engineer's own section.\n")
     assert "<!-- bench:begin paper-fixed -->\n## casplan bench: 1 folder(s), 1 problem(s), fixed mode, horizon 4" in text
     assert "Table 1, fixed horizon" in text and "](results/paper-fixed/cactus.png)" in text
+
+
+def test_no_plan_answers_are_confirmed_without_symmetry_breaking(tmp_path, capsys):
+    """The fake casplan finds no plan for p02 and p03; without symmetry breaking
+    it finds none for p02 either, but a valid one for p03: a disagreement."""
+    generator = copy_problems(tmp_path, "generator-linear", "p02", "p03")
+    out = tmp_path / "out"
+    assert main(["bench", generator, "--out", str(out), "--casplan-command", script("fake_casplan.py")]) == 1
+    runs = read_runs(out)
+    assert runs["generator-linear", "p02", "casplan"]["confirmed"] == "yes"
+    contradicted = runs["generator-linear", "p03", "casplan"]
+    assert (contradicted["status"], contradicted["confirmed"]) == ("unsolved", "no")
+    assert contradicted["confirm_reason"] == "without symmetry breaking: a valid plan of 3 step(s) at horizon 4"
+    assert "--no-symmetry" in (out / "logs" / "generator-linear" / "p03.casplan.confirm.stderr").read_text()
+    text = (out / "report.md").read_text()
+    assert "**DISAGREEMENT: 1 \"no plan\" answer(s) of casplan contradicted" in text
+    assert "2 run(s); each was run again with symmetry breaking off (`--no-symmetry`): 1 confirmed, " \
+           "1 contradicted" in text
+    assert "| generator-linear | p03 | **NO** | without symmetry breaking: a valid plan" in text
+    err = capsys.readouterr().err
+    assert re.search(r"p02 casplan unsolved .*\(no plan within 3 steps\) confirmed without symmetry breaking", err)
+    assert re.search(r"p03 casplan unsolved .* DISAGREEMENT: NOT CONFIRMED without symmetry breaking "
+                     r"\(without symmetry breaking: a valid plan", err)
+    assert "casplan bench: DISAGREEMENT" in err
+
+    assert main(["bench", generator, "--no-confirm", "--out", str(tmp_path / "off"),
+                 "--casplan-command", script("fake_casplan.py")]) == 0
+    assert {r["confirmed"] for r in read_runs(tmp_path / "off").values()} == {""}
+    assert "not confirmed (`--no-confirm`)" in (tmp_path / "off" / "report.md").read_text()
 
 
 def test_give_up_and_budget_skip_runs(tmp_path):
@@ -238,6 +270,24 @@ def test_real_casplan_plan_on_a_tiny_instance(tmp_path):
     main(["bench", generator, "--time-limit", "60", "--out", str(tmp_path / "out")])
     run = read_runs(tmp_path / "out")["generator-linear", "p01", "casplan"]
     assert (run["status"], run["verdict"]) == ("solved", "valid"), run["reason"]
+
+
+def test_real_casplan_no_plan_is_confirmed(tmp_path):
+    """A small folder of blocks problems: one plans within 4 steps, one never."""
+    folder = tmp_path / "blocks"
+    folder.mkdir()
+    symmetry = Path(__file__).parent / "data" / "symmetry"
+    shutil.copy(symmetry / "blocks-domain.pddl", folder / "domain.pddl")
+    shutil.copy(symmetry / "blocks-chain.pddl", folder / "p01.pddl")
+    text = (symmetry / "blocks-chain.pddl").read_text()
+    (folder / "p02.pddl").write_text(text.replace("(on b c)", "(on b a)"))
+    assert main(["bench", str(folder), "--steps", "4", "--jobs", "1", "--out", str(tmp_path / "out")]) == 0
+    runs = read_runs(tmp_path / "out")
+    assert (runs["blocks", "p01", "casplan"]["verdict"], runs["blocks", "p01", "casplan"]["confirmed"]) == ("valid", "")
+    assert (runs["blocks", "p02", "casplan"]["status"], runs["blocks", "p02", "casplan"]["confirmed"]) == \
+        ("unsolved", "yes")
+    assert "1 run(s); each was run again with symmetry breaking off (`--no-symmetry`): 1 confirmed" in \
+        (tmp_path / "out" / "report.md").read_text()
 
 
 def test_sigterm_stops_the_run_in_progress(tmp_path):

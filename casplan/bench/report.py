@@ -52,6 +52,10 @@ def render(session: Session, plots: list[tuple[str, str]], *, level: int = 1, br
     size = f"{len(session.families())} folder(s), {len(session.instances)} problem(s)"
     parts = [f"{h} casplan bench: {size}, {settings.mode} mode{horizon}, {settings.time_limit:g} s limit", "",
              _header(session), ""]
+    contradicted = [r for r in session.runs if r.confirmed == "no"]
+    if contradicted:
+        parts += [f"**DISAGREEMENT: {len(contradicted)} \"no plan\" answer(s) of casplan contradicted by a "
+                  "run without symmetry breaking** (see No-plan answers).", ""]
     if not brief:
         parts += [f"{h}# Times per family (layout of the paper's {table})", "",
                   LEGEND.format(tolerance=settings.tolerance), ""]
@@ -59,6 +63,7 @@ def render(session: Session, plots: list[tuple[str, str]], *, level: int = 1, br
             parts += _family_table(session, family, problems, h + "##")
         parts += _ratio_table(session, h + "#")
     parts += [f"{h}# Coverage", ""] + _coverage_table(session) + [""]
+    parts += [f"{h}# No-plan answers", ""] + _confirmations(session) + [""]
     if plots:
         parts += [f"{h}# Plots", ""] + [f"![{title}]({link(name)})" for title, name in plots] + [""]
     return "\n".join(parts)
@@ -206,6 +211,27 @@ def _coverage_table(session: Session) -> list[str]:
                          + f" | {_escape(_failure(failed)) if failed else ''} |")
     for name, counts in totals.items():
         lines.append(f"| **all** | {name} | " + " | ".join(f"**{c}**" for c in counts) + " | |")
+    return lines
+
+
+def _confirmations(session: Session) -> list[str]:
+    """Whether each "no plan within the bound" of casplan was confirmed by a run
+    without symmetry breaking; the runs that were not, with what that run gave."""
+    unsolved = [r for r in session.runs if r.planner == "casplan" and r.status == "unsolved"]
+    if not unsolved:
+        return ["casplan found a plan or ran out of time on every problem: no \"no plan\" to confirm."]
+    if not session.settings.confirm:
+        return [f"casplan found no plan within the bound in {len(unsolved)} run(s), not confirmed "
+                "(`--no-confirm`)."]
+    counts = {word: sum(r.confirmed == word for r in unsolved) for word in ("yes", "no", "unknown")}
+    lines = [f"casplan found no plan within the bound in {len(unsolved)} run(s); each was run again with "
+             f"symmetry breaking off (`--no-symmetry`): {counts['yes']} confirmed, {counts['no']} "
+             f"contradicted (a valid plan without symmetry breaking), {counts['unknown']} undecided."]
+    others = [r for r in unsolved if r.confirmed != "yes"]
+    if others:
+        lines += ["", "| folder | problem | confirmed | without symmetry breaking |", "|---|---|---|---|"]
+        lines += [f"| {r.family} | {r.instance} | {'**NO**' if r.confirmed == 'no' else r.confirmed} | "
+                  f"{_escape(r.confirm_reason)} |" for r in others]
     return lines
 
 

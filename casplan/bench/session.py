@@ -21,7 +21,7 @@ import threading
 import time
 from collections import Counter, deque
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import TextIO
@@ -35,6 +35,9 @@ _SCRIPT = Path(sys.executable).with_name("casplan")   # what a user runs: no run
 DEFAULT_CASPLAN = (shlex.quote(str(_SCRIPT)) if _SCRIPT.exists()
                    else f"{shlex.quote(sys.executable)} -m casplan")
 REASON_LENGTH = 200
+CONFIRMATION = {"yes": "confirmed without symmetry breaking",
+                "no": "DISAGREEMENT: NOT CONFIRMED without symmetry breaking",
+                "unknown": "not confirmed"}
 ERROR_WORD = re.compile(r"\berror\b", re.I)
 TRACEBACK = "Traceback (most recent call last):"
 
@@ -44,11 +47,15 @@ class Planner:
     name: str
     command: str             # shell command; {domain} and {problem} are replaced per instance
     is_casplan: bool = False  # speaks casplan's exit statuses (0 plan, 1 none within the bound)
+    # the command that confirms a "no plan" answer: the same with symmetry breaking off
+    # ('' where the planner has no such option)
+    confirm_command: str = ""
 
-    def command_for(self, instance: Instance) -> str:
-        """The command for one instance, with absolute paths (a wrapper may change directory)."""
-        return (self.command.replace("{domain}", shlex.quote(str(instance.domain.resolve())))
-                            .replace("{problem}", shlex.quote(str(instance.problem.resolve()))))
+    def command_for(self, instance: Instance, command: str | None = None) -> str:
+        """The command (or ``command``) for one instance, with absolute paths (a wrapper
+        may change directory)."""
+        return ((command or self.command).replace("{domain}", shlex.quote(str(instance.domain.resolve())))
+                .replace("{problem}", shlex.quote(str(instance.problem.resolve()))))
 
 
 def casplan_planner(casplan_command: str, mode: str, steps: int | None) -> Planner:
@@ -64,7 +71,9 @@ def casplan_planner(casplan_command: str, mode: str, steps: int | None) -> Plann
         help_text = ""
     json_flag = " --json" if "--json" in help_text else ""
     compile_bytecode()
-    return Planner("casplan", f"{casplan_command} plan {{domain}} {{problem}}{args}{json_flag}", True)
+    command = f"{casplan_command} plan {{domain}} {{problem}}{args}{json_flag}"
+    confirm = f"{command} --no-symmetry" if "--no-symmetry" in help_text else ""
+    return Planner("casplan", command, True, confirm)
 
 
 def compile_bytecode() -> None:
@@ -103,6 +112,7 @@ class Settings:
     logs: Path
     give_up: int = 0               # after this many timeouts in a folder, skip its later problems
     budget: float | None = None    # seconds for the whole session; later runs are skipped
+    confirm: bool = True           # run casplan again without symmetry breaking where it found no plan
 
 
 @dataclass(frozen=True)
@@ -122,6 +132,10 @@ class Run:
     metric: float | None = None
     exit_code: int | None = None
     reason: str = ""               # why it is not a validated plan, in one line
+    # a "no plan" of casplan, run again with symmetry breaking off: yes (no plan
+    # either), no (a valid plan: the two disagree), unknown (no answer); '' not run
+    confirmed: str = ""
+    confirm_reason: str = ""       # what the second run gave, unless it agreed
 
     @property
     def validated(self) -> bool:
@@ -240,7 +254,10 @@ class _Runner:
         if status != "solved":
             reason = (f"time limit {settings.time_limit:g} s" if status == "timeout"
                       else _one_line(found.message) if found.message else _reason(stdout, stderr, m))
-            return Run(**common, reason=reason)
+            run = Run(**common, reason=reason)
+            if status == "unsolved" and planner.is_casplan and settings.confirm:
+                run = replace(run, **self._confirm(instance, planner, base))
+            return run
         plan = found.plan()
         plan_file = _log(base, "plan")
         plan_file.write_text(found.text())
@@ -250,6 +267,34 @@ class _Runner:
             horizon = settings.steps
         return Run(**common, verdict=verdict, horizon=horizon, plan_length=len(plan.steps),
                    makespan=float(plan.makespan()), metric=metric, reason=reason)
+
+    def _confirm(self, instance: Instance, planner: Planner, base: Path) -> dict[str, str]:
+        """Run casplan again with symmetry breaking off, after it found no plan:
+        the fields ``confirmed`` and ``confirm_reason`` of the run."""
+        if not planner.confirm_command:
+            return {"confirmed": "unknown", "confirm_reason": "this casplan has no --no-symmetry"}
+        base = base.with_name(base.name + ".confirm")
+        out, err = _log(base, "stdout"), _log(base, "stderr")
+        m = measure(planner.command_for(instance, planner.confirm_command), out, err,
+                    self.settings.time_limit, env=own_environment())
+        stdout = out.read_text(errors="replace")
+        found = extract(stdout, self._vocabulary(instance.domain))
+        status = _status(m, found, True)
+        if status == "unsolved":
+            return {"confirmed": "yes"}
+        if status != "solved":
+            reason = (f"time limit {self.settings.time_limit:g} s" if status == "timeout"
+                      else _reason(stdout, err.read_text(errors="replace"), m))
+            return {"confirmed": "unknown", "confirm_reason": f"without symmetry breaking: {reason}"}
+        plan_file = _log(base, "plan")
+        plan_file.write_text(found.text())
+        verdict, _, reason = self._validate(instance, plan_file, base)
+        horizon = f" at horizon {found.horizon}" if found.horizon is not None else ""
+        if verdict == "valid":
+            return {"confirmed": "no", "confirm_reason": f"without symmetry breaking: a valid plan of "
+                                                         f"{len(found.plan().steps)} step(s){horizon}"}
+        return {"confirmed": "unknown",
+                "confirm_reason": f"without symmetry breaking: a plan the validator calls {verdict} ({reason})"}
 
     def _vocabulary(self, domain: Path) -> Vocabulary:
         with self.lock:
@@ -287,6 +332,8 @@ class _Runner:
             words += [f"{run.wall:.2f}s", f"{run.memory:.0f}MiB"]
         if run.reason and not run.validated:
             words.append(f"({run.reason})")
+        if run.confirmed:
+            words.append(CONFIRMATION[run.confirmed] + (f" ({run.confirm_reason})" if run.confirm_reason else ""))
         print(" ".join(words), file=self.progress, flush=True)
 
 

@@ -4,7 +4,12 @@ every plan checked by casplan's validator in a separate step. Writes a CSV of ev
 run, a Markdown report (tables in the layout of the paper's Tables 1 and 2, and a
 coverage table) and PNG plots into --out.
 
-Exit status: 0, or 1 when casplan printed a plan that its validator rejected."""
+Every "no plan within the bound" of casplan is confirmed by a second run with
+symmetry breaking off (--no-symmetry), unless --no-confirm; the report says
+whether each was.
+
+Exit status: 0, or 1 when casplan printed a plan that its validator rejected or
+a "no plan" that the run without symmetry breaking contradicted."""
 from __future__ import annotations
 
 import os
@@ -48,6 +53,8 @@ def configure(parser) -> None:
                              "(default 0: never)")
     parser.add_argument("--budget", type=float, metavar="S",
                         help="wall seconds for the whole session; runs not started by then are skipped")
+    parser.add_argument("--no-confirm", action="store_true",
+                        help="do not run casplan again with --no-symmetry where it found no plan")
     parser.add_argument("--brief", action="store_true",
                         help="report coverage and the cactus plot only, no table or plot per family "
                              "(for sweeps over many folders)")
@@ -71,7 +78,7 @@ def run(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     settings = Settings(mode=args.mode, steps=args.steps, time_limit=args.time_limit, jobs=args.jobs,
                         tolerance=args.tolerance, logs=Path(args.logs) if args.logs else out / "logs",
-                        give_up=args.give_up, budget=args.budget)
+                        give_up=args.give_up, budget=args.budget, confirm=not args.no_confirm)
     # a `kill` (SIGTERM) would end this process at once and leave the run in
     # progress going on without its time limit: it stops the runs first, as Ctrl-C does
     signal.signal(signal.SIGTERM, _terminated)
@@ -86,8 +93,12 @@ def run(args) -> int:
             session, plots, level=2, brief=args.brief, link=lambda name: f"{prefix}/{name}"))
     print(f"wrote {out / 'runs.csv'}, {out / 'report.md'} and {len(plots)} plot(s)"
           + (f"; updated {args.results}" if args.results else ""), file=sys.stderr)
+    contradicted = [r for r in session.runs if r.confirmed == "no"]
+    for r in contradicted:
+        print(f"casplan bench: DISAGREEMENT: casplan found no plan for {r.family}/{r.instance}, but "
+              f"{r.confirm_reason}", file=sys.stderr)
     rejected = [r for r in session.runs if r.planner == "casplan" and r.verdict == "invalid"]
-    return 1 if rejected else 0
+    return 1 if rejected or contradicted else 0
 
 
 def _terminated(signum, frame) -> None:
