@@ -5,7 +5,8 @@ plain atoms (no theory propagates during the search); for each answer set, the
 constraints whose atoms are true form a linear system, solved on its own by
 clingo-lpx. The first answer set whose system has a solution gives the plan.
 Unlike ``lpx.IncrementalSolver``, failed systems teach the search nothing, so
-this enumerates many answer sets: that is the point of the comparison.
+this enumerates many answer sets: that is the point of the comparison. It says
+"no plan" only once it has tried them all (it stops at the time limit otherwise).
 """
 from __future__ import annotations
 
@@ -44,8 +45,6 @@ class Constraint:
 class GenerateAndTest(IncrementalSolver):
     """Answer sets first, then each one's constraint system (EZCSP's loop)."""
 
-    MAX_ANSWER_SETS = 100_000
-
     def __init__(self, encoding: Encoding):
         self.control = clingo.Control(["--warn=none", "0"])
         self.encoding = encoding
@@ -80,7 +79,7 @@ class GenerateAndTest(IncrementalSolver):
                     handle.cancel()
                     return "timeout", None, time.perf_counter() - started
                 model = handle.model()
-                if model is None or self.tested >= self.MAX_ANSWER_SETS:
+                if model is None:
                     return "unsat", None, time.perf_counter() - started
                 self.tested += 1
                 values = solve_linear_system([c.text(model.is_true) for c in constraints
