@@ -10,6 +10,7 @@ import pytest
 
 from casplan.encode.symmetry import interchangeable
 from casplan.planner import PlannerOptions, plan
+from casplan.record import record
 from casplan.task import load_task
 from casplan.task.expr import Atom, Compare, Fluent, Not, Num, make_and
 from casplan.task.model import Effect, Invariant, Metric, TimedLiteral
@@ -88,4 +89,18 @@ def test_goals_are_compared_as_sets_of_conjuncts():
     task.goal = make_and([task.goal, make_and([low, high])])
     assert interchangeable(task) == [("a", "b")]
     task.goal = make_and([task.goal, fact])
+    assert interchangeable(task) == []
+
+
+@record(frozen=True)
+class _Target:
+    """A record the symmetry test does not know, naming an object in a plain string."""
+    where: str
+
+
+def test_what_the_symmetry_test_cannot_read_makes_it_find_no_symmetry():
+    task, _ = _either()
+    task.metric = Metric("minimize", _Target("somewhere"))
+    assert interchangeable(task) == [("a", "b")]
+    task.metric = Metric("minimize", _Target("(near a)"))
     assert interchangeable(task) == []

@@ -6,8 +6,8 @@ canonical items, one per object, fact, value, operator, invariant, timed
 literal, the goal and the metric (every field of the Task but its file names,
 positions and lazy grounder): nested tuples and frozensets in which
 conjunctions and disjunctions are sets of their conjuncts (in any order and
-nesting), sums and products multisets of terms, effects sets of changes, and
-every object an ``_Obj``. A swap acts on that form alone and in the same way
+nesting), sums and products multisets of terms, effects sets of added and
+deleted facts and multisets of numeric changes, and every object an ``_Obj``. A swap acts on that form alone and in the same way
 everywhere, so no part of the task can escape the comparison; where the form
 meets a record it does not know, or a name that may hide an object in a field
 it cannot read, it finds no symmetry at all rather than guess.
@@ -36,6 +36,12 @@ _OPERATOR_FIELDS = frozenset({"actions", "durative_actions", "processes", "event
 # record fields, by class, that hold a name which is never an object's
 _NAMES = {"Fluent": ("name",), "Atom": ("name",), "Op": ("op",), "Compare": ("op",),
           "Assignment": ("op",), "DurationConstraint": ("op",), "Metric": ("direction",)}
+
+
+# the fields of the records read one by one below (the others are read field by field)
+_READ = {Atom: ("name", "args"), Fluent: ("name", "args"), Num: ("value",), And: ("args",),
+         Or: ("args",), Not: ("arg",), Compare: ("op", "left", "right"), Op: ("op", "args"),
+         Effect: ("add", "delete", "numeric"), Invariant: ("name", "condition")}
 
 
 class _Unreadable(Exception):
@@ -185,6 +191,8 @@ class _Canon:
         return text
 
     def record(self, x):
+        if _READ.get(type(x), fields(x)) != fields(x):     # a field added since
+            raise _Unreadable(type(x).__name__)
         if isinstance(x, (Atom, Fluent)):
             return type(x).__name__, x.name, self.objects(x.args)
         if isinstance(x, Num):
@@ -199,8 +207,9 @@ class _Canon:
             return "compare", op, self(left), self(right)
         if isinstance(x, Op) and x.op in ("+", "*"):
             return x.op, _multiset(map(self, _flat(x, lambda t: isinstance(t, Op) and t.op == x.op)))
-        if isinstance(x, Effect):
-            return "effect", *(frozenset(map(self, getattr(x, f))) for f in fields(x))
+        if isinstance(x, Effect):      # two equal numeric changes make twice the change
+            return "effect", frozenset(map(self, x.add)), frozenset(map(self, x.delete)), \
+                _multiset(map(self, x.numeric))
         if isinstance(x, _OPERATORS):
             if x.name.split() != [x.schema, *x.args]:
                 raise _Unreadable(x.name)
