@@ -298,38 +298,31 @@ SHAPES = {"blocks": blocks(), "strips": strips(), "logistics": logistics(), "tan
           "ovens": ovens()}
 
 
-def tier(examples: int):
-    return settings(max_examples=examples, deadline=None, derandomize=True, database=None,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+def check_generated(shape: str, examples: int, ways: list[dict]) -> None:
+    """``check`` on the first ``examples`` tasks of a shape (the same ones every run)."""
+    @settings(max_examples=examples, deadline=None, derandomize=True, database=None,
+              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    @given(SHAPES[shape])
+    def run(case):
+        check(*case, ways)
+    run()
 
 
 @pytest.mark.parametrize("shape", SHAPES)
 def test_answers_agree_on_generated_tasks(shape):
-    @tier(5)
-    @given(SHAPES[shape])
-    def run(case):
-        check(*case, ONE_CHANGE)
-    run()
+    check_generated(shape, 5, ONE_CHANGE)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("shape", SHAPES)
 def test_answers_agree_on_many_generated_tasks(shape):
-    @tier(100)
-    @given(SHAPES[shape])
-    def run(case):
-        check(*case, ONE_CHANGE)
-    run()
+    check_generated(shape, 100, ONE_CHANGE)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("shape", SHAPES)
 def test_answers_agree_on_generated_tasks_every_way(shape):
-    @tier(20)
-    @given(SHAPES[shape])
-    def run(case):
-        check(*case, EVERY_WAY)
-    run()
+    check_generated(shape, 20, EVERY_WAY)
 
 
 # tasks this tier found symmetry breaking to get wrong before issue 12's fix
