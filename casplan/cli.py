@@ -19,9 +19,10 @@ import os  # noqa: E402
 import signal  # noqa: E402
 import sys  # noqa: E402
 
+from . import __version__  # noqa: E402
 from .errors import CasplanError  # noqa: E402
 
-COMMANDS = ("plan", "validate", "check", "encode", "bench")
+COMMANDS = ("plan", "validate", "check", "encode", "plot", "bench")
 
 # argparse translates its own words ("usage:", "options", "error:") with
 # gettext, which looks for message catalogues on disk at each of the ~30 calls
@@ -43,13 +44,30 @@ class _HelpFormatter(argparse.HelpFormatter):
         super().__init__(prog, width=max(width - 2, 11))
 
 
+class _CommandParser(argparse.ArgumentParser):
+    """A sub-command's parser, which takes positional arguments after options as
+    well (``plan DOMAIN PROBLEM -q PLANFILE``, as the IPC calls a planner)."""
+    _mixing = False
+
+    def parse_known_args(self, args=None, namespace=None):
+        if self._mixing:
+            return super().parse_known_args(args, namespace)
+        self._mixing = True
+        try:
+            return self.parse_known_intermixed_args(args, namespace)
+        finally:
+            self._mixing = False
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The parser for all sub-commands, or for ``only`` one of them: every plan is
     a fresh process, so the modules of the other commands are not even imported."""
     parser = argparse.ArgumentParser(
         prog="casplan", description="PDDL+ planning via Constraint Answer Set Programming",
         formatter_class=_HelpFormatter)
-    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    parser.add_argument("--version", action="version", version=f"casplan {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
+                                parser_class=_CommandParser)
     for name in (only,) if only else COMMANDS:
         module = importlib.import_module(f"casplan.commands.{name}")
         command = sub.add_parser(name, help=module.HELP, description=module.__doc__,

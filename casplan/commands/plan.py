@@ -10,6 +10,7 @@ from __future__ import annotations
 import sys
 import time
 
+from ..errors import CasplanError
 from . import check_output, positive_int, positive_number
 
 HELP = "find a validated plan for DOMAIN and PROBLEM"
@@ -18,7 +19,14 @@ HELP = "find a validated plan for DOMAIN and PROBLEM"
 def configure(parser) -> None:
     parser.add_argument("domain", help="PDDL+ domain file")
     parser.add_argument("problem", help="PDDL+ problem file")
+    parser.add_argument("planfile", nargs="?", metavar="PLANFILE",
+                        help="write the plan to this file, as -o does (the IPC's way of calling "
+                             "a planner)")
     parser.add_argument("-o", "--output", metavar="PLAN", help="also write the plan to this file")
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="no progress lines on stderr (errors and warnings still go there)")
+    parser.add_argument("--plot", metavar="FILE",
+                        help="also draw the plan to FILE (.png or .svg; needs casplan[plot])")
     bound = parser.add_mutually_exclusive_group()
     bound.add_argument("--steps", type=positive_int, metavar="K",
                        help="fixed mode: one horizon of K steps (plans of up to K steps)")
@@ -46,8 +54,16 @@ def configure(parser) -> None:
 def run(args) -> int:
     from ..planner import DEFAULT_VARIANT, PlannerOptions, plan
     from ..task import load_task
-    if args.output:
-        check_output(args.output, (args.domain, args.problem))
+    if args.planfile is not None:
+        if args.output is not None:
+            raise CasplanError("the plan file is given twice (PLANFILE and -o): give one")
+        args.output = args.planfile
+    for path in (args.output, args.plot):
+        if path:
+            check_output(path, (args.domain, args.problem))
+    if args.plot:
+        from ..plot.figure import check_format
+        check_format(args.plot)
     started = time.perf_counter()
     task = load_task(args.domain, args.problem)
     loaded = time.perf_counter() - started
@@ -57,6 +73,8 @@ def run(args) -> int:
                              symmetry=not args.no_symmetry, statistics=args.stats or args.json)
 
     def progress(p) -> None:
+        if args.quiet:
+            return
         print(f"casplan: {p.steps} steps: ground {p.ground_time:.3f} s, solve "
               f"{p.solve_time:.3f} s: {p.outcome}", file=sys.stderr)
         if args.stats:
@@ -66,9 +84,8 @@ def run(args) -> int:
     text = None
     if result.plan is not None:
         text = printed(task, result.plan, args.tolerance)
-    total = time.perf_counter() - started
+    times = {"parse+ground": loaded, **result.times, "total": time.perf_counter() - started}
     if args.stats:
-        times = {"parse+ground": loaded, **result.times, "total": total}
         print("casplan: times " + ", ".join(f"{k} {v:.4f} s" for k, v in times.items()),
               file=sys.stderr)
         for line in _flow_report(result):
@@ -76,13 +93,21 @@ def run(args) -> int:
     failure = _write(args.output, text) if args.output and text is not None else None
     if args.json:
         import json
-        print(json.dumps(_as_json(result, text, loaded, total), indent=2))
+        from ..result_json import plan_result
+        print(json.dumps(plan_result(result, task, text,
+                                     {"domain": args.domain, "problem": args.problem},
+                                     semantics=getattr(args, "semantics", "val"),
+                                     times=times), indent=2))
     elif text is not None:
         sys.stdout.write(text)
     else:
         print(f"casplan: {result.message}", file=sys.stderr)
     if failure:
         raise failure
+    if args.plot and text is not None:
+        from ..validate import read_plan
+        from .plot import draw
+        draw(task, read_plan(text, task), args.tolerance, args.plot)
     return 0 if text is not None else 1
 
 
@@ -129,7 +154,6 @@ def printed(task, found, tolerance: float) -> str:
     """The plan text, with enough digits that the text itself is valid
     (``found`` is: the planner validated it; a text that reads back as
     exactly ``found`` needs no second validation)."""
-    from ..errors import CasplanError
     from ..planner import format_plan
     from ..validate import read_plan, validate
     for text in (format_plan(found), found.format(12)):
@@ -141,17 +165,3 @@ def printed(task, found, tolerance: float) -> str:
 
 def _steps(plan) -> list[tuple]:
     return [(s.time, s.name, s.duration) for s in plan.steps]
-
-
-def _as_json(result, text, loaded: float, total: float) -> dict:
-    steps = None
-    if result.plan is not None:
-        steps = [{"time": float(s.time), "action": s.name,
-                  "duration": None if s.duration is None else float(s.duration)}
-                 for s in sorted(result.plan.steps, key=lambda s: s.time)]
-    return {"status": result.status, "message": result.message, "steps": result.steps,
-            "plan": steps, "text": text, "flows": result.flows, "contributions": result.parts,
-            "refinements": result.refinements, "left_out_statements": result.left_out,
-            "progress": [{"steps": p.steps, "outcome": p.outcome, "ground": p.ground_time,
-                          "solve": p.solve_time, **p.stats} for p in result.progress],
-            "times": {"parse+ground": loaded, **result.times, "total": total}}

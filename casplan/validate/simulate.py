@@ -229,6 +229,7 @@ class Simulation:
             flow = Flow(self.values, self.derivatives(), horizon)
             when, events, processes = self.next_switch(flow, horizon)
             end = horizon if when is None else when
+            self.evolved(flow, end)
             self.check_invariants(flow, end, until if when is None else float(self.time) + end)
             self.values = flow.at(end)
             if when is None:
@@ -244,6 +245,10 @@ class Simulation:
             self.check_global_invariants()
         self.fail("execution-failed", f"more than {MAX_SWITCHES} events and process switches "
                   f"before time {format_time(until)}: the execution does not progress")
+
+    def evolved(self, flow: Flow, end: float) -> None:
+        """The world follows ``flow`` from the current time for ``end`` time units
+        (for observers: ``casplan.plot`` samples the trajectory in between)."""
 
     def next_switch(self, flow: Flow, horizon: float):
         """The first instant in [0, horizon) at which events fire or processes start
