@@ -74,13 +74,13 @@ class Extracted:
 
 def extract(output: str, vocabulary: Vocabulary) -> Extracted:
     """The plan in a planner's standard output: casplan's ``--json`` object (the plan's
-    text under ``text`` or ``plan``, the horizon under ``stats.horizon`` or ``steps``),
-    or text."""
+    text under ``text`` or ``plan``, the horizon under ``horizon``, or ``stats.horizon``
+    or ``steps`` from casplans before format version 1), or text."""
     data = _json_object(output)
     if data is None:
         return _text_plan(output, vocabulary)
     text = next((data[key] for key in ("text", "plan") if isinstance(data.get(key), str)), None)
-    horizon = (data.get("stats") or {}).get("horizon", data.get("steps"))
+    horizon = data.get("horizon", (data.get("stats") or {}).get("horizon", data.get("steps")))
     steps = None if text is None else _text_plan(text, vocabulary).steps or ()
     return Extracted(steps, False, horizon if isinstance(horizon, int) else None,
                      str(data.get("message") or ""))

@@ -99,5 +99,5 @@ def _draw(session, out: Path, brief: bool) -> list[tuple[str, str]]:
     try:
         return draw(session, out, brief)
     except ImportError:
-        warn("matplotlib is not installed: no plots drawn")
+        warn("matplotlib is not installed: no plots drawn (pip install 'casplan[bench]')")
         return []

@@ -1,0 +1,5 @@
+(define (problem tank-fill)
+  (:domain tank)
+  (:init (= (level) 1) (= (inflow) 2))
+  (:goal (and (alarm) (stirred) (not (open)) (>= (level) 9) (<= (level) 10)))
+  (:metric minimize (total-time)))
