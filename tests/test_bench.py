@@ -85,6 +85,7 @@ def test_measure_kills_the_whole_process_group_at_the_limit(tmp_path):
 # --------------------------------------------------------------------------
 # plans out of planners' outputs
 
+@pytest.mark.shared
 def test_smtplan_output():
     output = ("\r" * 20 + "0.0:\t(accelerate) [0.0]\r\n1.0:\t(decelerate) [0.0]\r\n"
               "31.0?:\t(decelerate) [0.0]\r\n32.0:\t(stop) [0.0]\r\n")
@@ -97,6 +98,7 @@ def test_smtplan_output():
     assert none.steps is None and none.said_no_plan
 
 
+@pytest.mark.shared
 def test_enhsp_output_drops_waiting_processes_and_events():
     output = (BENCHMARKS / "car-linear-patty" / "plans" / "p01.plan").read_text()
     assert steps(output, "car-linear-patty") == [
@@ -108,6 +110,7 @@ def test_enhsp_output_drops_waiting_processes_and_events():
     assert empty.steps == () and not empty.said_no_plan
 
 
+@pytest.mark.shared
 def test_nyx_output_without_parentheses():
     output = "     0.000:\tgenerate(gen)\t[1000.0]\n   990.000:\trefuel(gen, tank1)\t[10.0]\n"
     assert steps(output, "generator-linear") == [(0, "generate gen", 1000), (990, "refuel gen tank1", 10)]
@@ -119,6 +122,7 @@ def test_nyx_output_without_parentheses():
     '{"plan": "0.000: (generate gen) [1000.000]\\n", "stats": {"horizon": 3}}',
     '{"status": "plan", "steps": 3, "plan": [{"time": 0.0, "action": "generate gen", "duration": 1000.0}],'
     ' "text": "0.000: (generate gen) [1000.000]\\n"}'])
+@pytest.mark.shared
 def test_casplan_json_output_gives_the_horizon(output):
     found = extract(output, vocabulary("generator-linear"))
     assert [s.line() for s in found.steps] == ["0.000: (generate gen) [1000.000]"] and found.horizon == 3
@@ -142,6 +146,7 @@ def test_upstream_plans_extract_as_the_validation_corpus_read_them(path):
 # --------------------------------------------------------------------------
 # sessions
 
+@pytest.mark.shared
 def test_session_with_fake_planners(tmp_path, capsys):
     generator = copy_problems(tmp_path, "generator-linear", "p01", "p02")
     car = copy_problems(tmp_path, "car-linear", "p01")
@@ -180,6 +185,7 @@ def test_session_with_fake_planners(tmp_path, capsys):
     assert "[9/9] " in progress and "generator-linear/p01 casplan solved valid" in progress
 
 
+@pytest.mark.shared
 def test_fixed_mode_gives_casplan_the_horizon_and_results_are_spliced(tmp_path):
     generator = copy_problems(tmp_path, "generator-linear", "p01")
     out, results = tmp_path / "results" / "paper-fixed", tmp_path / "RESULTS.md"
@@ -193,6 +199,7 @@ def test_fixed_mode_gives_casplan_the_horizon_and_results_are_spliced(tmp_path):
     assert "Table 1, fixed horizon" in text and "](results/paper-fixed/cactus.png)" in text
 
 
+@pytest.mark.shared
 def test_give_up_and_budget_skip_runs(tmp_path):
     car = copy_problems(tmp_path, "car-linear", "p01", "p02")
     fake = script("fake_casplan.py")
@@ -233,6 +240,7 @@ HAS_PLAN = importlib.util.find_spec("casplan.commands.plan") is not None
 
 
 @pytest.mark.skipif(not HAS_PLAN, reason="casplan plan does not exist yet")
+@pytest.mark.shared
 def test_real_casplan_plan_on_a_tiny_instance(tmp_path):
     generator = copy_problems(tmp_path, "generator-linear", "p01")
     main(["bench", generator, "--time-limit", "60", "--out", str(tmp_path / "out")])
@@ -240,6 +248,7 @@ def test_real_casplan_plan_on_a_tiny_instance(tmp_path):
     assert (run["status"], run["verdict"]) == ("solved", "valid"), run["reason"]
 
 
+@pytest.mark.shared
 def test_sigterm_stops_the_run_in_progress(tmp_path):
     """`kill` of a bench ends it as Ctrl-C does: the planner it is running
     (the fake casplan sleeps on car-linear p01) does not live on without its limit."""

@@ -3,7 +3,11 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from .corpus import BENCHMARKS
+
+pytestmark = pytest.mark.shared
 
 
 

@@ -68,6 +68,7 @@ def test_an_unusable_output_is_refused_before_planning(tmp_path, where, words):
     assert "steps:" not in done.stderr          # no horizon was tried
 
 
+@pytest.mark.shared
 def test_output_refuses_a_hard_link_to_an_input(tmp_path):
     problem = tmp_path / "p01.pddl"
     problem.write_text(PROBLEM.read_text())
@@ -77,11 +78,13 @@ def test_output_refuses_a_hard_link_to_an_input(tmp_path):
     assert "(define" in problem.read_text()
 
 
+@pytest.mark.shared
 def test_swapped_domain_and_problem_say_so():
     refused(casplan("check", PROBLEM, DOMAIN), f"{PROBLEM}:1:9:", "this is a problem file",
             "the domain comes first")
 
 
+@pytest.mark.shared
 def test_a_pddl_file_given_as_the_plan_says_so():
     refused(casplan("validate", DOMAIN, PROBLEM, PROBLEM), f"{PROBLEM}:1:1:",
             "this is a PDDL file, not a plan")
@@ -102,6 +105,7 @@ def test_latin1_is_read_with_a_warning(tmp_path, capsys):
     assert f"{path}:1:6: warning: not UTF-8 (byte 0xe9)" in capsys.readouterr().err
 
 
+@pytest.mark.shared
 def test_a_byte_order_mark_is_dropped(tmp_path, task):
     domain = tmp_path / "domain.pddl"
     domain.write_bytes(b"\xef\xbb\xbf" + DOMAIN.read_bytes())
@@ -127,12 +131,14 @@ def test_nesting_deeper_than_the_limit_is_an_error_not_a_crash():
     ("0: ((generate gen)) [10]", 5, "found a '(' inside it"),
     ("0: (generate gen) [ten]", 19, "expected the duration as '[NUMBER]'"),
 ])
+@pytest.mark.shared
 def test_odd_plan_lines_are_errors_at_their_place(task, line, column, words):
     with pytest.raises(CasplanError) as info:
         read_plan(line + "\n", task)
     assert info.value.location == f"plan:1:{column}" and words in info.value.message
 
 
+@pytest.mark.shared
 def test_stdout_closed_early_is_no_traceback():
     run = subprocess.Popen([sys.executable, "-m", "casplan", "check", DOMAIN, PROBLEM],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -141,6 +147,7 @@ def test_stdout_closed_early_is_no_traceback():
     assert run.wait(timeout=60) == 1 and "Traceback" not in err, err
 
 
+@pytest.mark.shared
 def test_ctrl_c_while_planning_exits_130_in_a_line():
     """SIGINT while clingo solves (after the first horizon): one short line."""
     folder = BENCHMARKS / "utc2"
@@ -160,6 +167,7 @@ def test_ctrl_c_while_planning_exits_130_in_a_line():
     assert "error in" not in err and out == ""
 
 
+@pytest.mark.shared
 def test_an_empty_plan_file_is_validated_with_a_warning(tmp_path):
     plan = tmp_path / "plan.txt"
     plan.write_text("\n")
@@ -168,12 +176,14 @@ def test_an_empty_plan_file_is_validated_with_a_warning(tmp_path):
 
 
 @pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+@pytest.mark.shared
 def test_a_failed_plan_write_still_prints_the_plan():
     done = casplan("plan", DOMAIN, PROBLEM, "-o", "/dev/full")
     refused(done, "/dev/full: error: cannot write the plan")
     assert done.stdout.startswith("0.000: (generate gen)")
 
 
+@pytest.mark.shared
 def test_the_plan_file_is_written_when_stdout_is_gone(tmp_path):
     out = tmp_path / "plan.txt"
     run = subprocess.Popen([sys.executable, "-m", "casplan", "plan", DOMAIN, PROBLEM, "-o", out],

@@ -37,6 +37,7 @@ def assert_valid_with_overlap(task, result, name):
     assert overlaps(again, name), text
 
 
+@pytest.mark.shared
 def test_only_actions_that_do_not_exclude_themselves_overlap():
     generator = load_task(BENCHMARKS / "generator-linear" / "domain.pddl",
                           BENCHMARKS / "generator-linear" / "p02.pddl")
@@ -49,6 +50,7 @@ def test_only_actions_that_do_not_exclude_themselves_overlap():
     assert "overlaps(falling)." not in encode(descent).facts
 
 
+@pytest.mark.shared
 def test_copies_are_bounded():
     descent = load_task(BENCHMARKS / "descent" / "domain.pddl", BENCHMARKS / "descent" / "p18.pddl")
     encoding = encode(descent)

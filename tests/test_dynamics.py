@@ -62,6 +62,7 @@ def test_division_by_a_changing_fluent_has_no_closed_form():
     assert closed_form({D: Op("/", (V, A))}) is not None       # a is constant in the step
 
 
+@pytest.mark.shared
 def test_flows_of_the_benchmark_car():
     task = task_of("car-linear")
     moving = task.processes[0]

@@ -48,6 +48,7 @@ def test_fact_names_are_read_with_several_facts_on_a_line_and_comments():
         == {"init", "numeric", "rate"}
 
 
+@pytest.mark.shared
 def test_what_a_refinement_may_add_about_conditions_stays():
     """A condition encoded for a refinement writes only ConditionFacts.PREDICATES."""
     task = load_task(BENCHMARKS / "car-linear" / "domain.pddl", BENCHMARKS / "car-linear" / "p01.pddl")
@@ -105,6 +106,7 @@ def _ground(program: str, optional: list[str], steps: int) -> tuple[set[str], li
     ("generator-nonlinear", "p01", "basic"),
     ("hasp", "p08", "basic"),
 ])
+@pytest.mark.shared
 def test_the_specialised_program_grounds_to_the_same_atoms(folder, problem, variant):
     domain = BENCHMARKS / folder / "domain.pddl"
     encoding = encode(load_task(domain, BENCHMARKS / folder / f"{problem}.pddl"), Options(variant=variant))

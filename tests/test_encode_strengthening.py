@@ -49,6 +49,7 @@ def test_an_event_whose_successor_reads_unknown_values_does_not_refire():
     assert refiring(with_events(guarded, reset), SLACK) == []
 
 
+@pytest.mark.shared
 def test_baxter_wraps_refire_and_are_forbidden():
     folder = BENCHMARKS / "baxter"
     task = load_task(folder / "domain.pddl", folder / "p01.pddl")
@@ -62,6 +63,7 @@ def test_fluents_changed_only_by_constant_rates_get_a_scale():
 
 
 @pytest.mark.parametrize("problem", ["p11", "p12"])
+@pytest.mark.shared
 def test_baxter_plans(problem):
     assert_valid(*solve("baxter", problem))
 

@@ -62,6 +62,7 @@ def test_linear_form_and_linearity():
 
 # ---------------------------------------------------------------- grounding
 
+@pytest.mark.shared
 def test_generator_linear_grounds_refuels_per_tank_and_folds_the_capacity():
     task = task_of("generator-linear", "p02.pddl")
     names = sorted(d.name for d in task.durative_actions)
@@ -74,6 +75,7 @@ def test_generator_linear_grounds_refuels_per_tank_and_folds_the_capacity():
     assert rate_of(task, "refuel gen tank1", "fuellevel") == num(2)
 
 
+@pytest.mark.shared
 def test_car_linear_classifies_acceleration_discrete_and_motion_continuous():
     task = task_of("car-linear", "p02.pddl")
     cls = {f.name: c for f, c in task.fluent_class.items()}
@@ -87,6 +89,7 @@ def test_car_linear_classifies_acceleration_discrete_and_motion_continuous():
     assert "non-linear terms" not in summary.features
 
 
+@pytest.mark.shared
 def test_car_nonlinear_drag_makes_the_speed_rate_nonlinear():
     task = task_of("car-nonlinear")
     rates = [r for p in task.processes for r in p.rates if r.fluent.name == "v"]
@@ -96,6 +99,7 @@ def test_car_nonlinear_drag_makes_the_speed_rate_nonlinear():
     assert "^" in summary.functions
 
 
+@pytest.mark.shared
 def test_plan_step_for_a_pruned_action_is_grounded_on_demand():
     task = task_of("generator-linear", "p02.pddl")
     op = task.operator("refuel gen tank2")
@@ -103,6 +107,7 @@ def test_plan_step_for_a_pruned_action_is_grounded_on_demand():
     assert task.operator("fly gen") is None
 
 
+@pytest.mark.shared
 def test_every_benchmark_pair_grounds_within_a_minute():
     start = time.perf_counter()
     grounded = 0

@@ -225,6 +225,7 @@ def test_misspelt_init_name_is_an_error_other_undeclared_names_a_warning(tmp_pat
             in capsys.readouterr().err)
 
 
+@pytest.mark.shared
 def test_fact_without_arguments_names_the_only_objects_of_its_types(tmp_path, capsys):
     """Choice: zermelo's '(ahead)' for '(ahead ?s - ship)' with one ship is read as
     '(ahead the_boat)', with a warning; with two tanks '(available)' stays an error."""
@@ -245,6 +246,7 @@ def test_fact_without_arguments_names_the_only_objects_of_its_types(tmp_path, ca
     ("drive", 22, 1, ["the effect (increase (traveltime car)", "is not linear"]),  # (:action drive
     ("tanks-torricelli", 6, 1, ["the duration constraint", "is not linear"]),   # (:durative-action
 ])
+@pytest.mark.shared
 def test_unsupported_ground_construct_names_its_schema(folder, line, col, words):
     """What only the encoder finds unsupported (ground expressions have no
     positions) is reported at the definition of the action it is in."""

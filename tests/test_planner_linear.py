@@ -31,20 +31,24 @@ def assert_valid(task, result):
     ("solar-rover", "p01"), ("baxter", "p01"), ("sleeping-beauty", "p01"), ("sleeping-beauty", "p02"),
     ("solar-rover-enhsp", "p01"),      # an event with a disjunctive condition
 ])
+@pytest.mark.shared
 def test_plans_are_valid(folder, problem):
     assert_valid(*solve(folder, problem))
 
 
 @pytest.mark.parametrize("variant", ["basic", "heur", "estim"])
+@pytest.mark.shared
 def test_every_variant_plans(variant):
     assert_valid(*solve("generator-linear", "p03", variant=variant))
 
 
+@pytest.mark.shared
 def test_generate_and_test_solver():
     task, result = solve("generator-linear", "p02", solver="ezcsp")
     assert_valid(task, result)
 
 
+@pytest.mark.shared
 def test_fixed_mode_solves_one_horizon_for_plans_up_to_it():
     task, result = solve("generator-linear", "p02", steps=6)
     assert_valid(task, result)
@@ -52,6 +56,7 @@ def test_fixed_mode_solves_one_horizon_for_plans_up_to_it():
     assert solve("generator-linear", "p02", steps=2)[1].message == "no plan with at most 2 steps"
 
 
+@pytest.mark.shared
 def test_horizons_growing_by_several_steps():
     task, result = solve("generator-linear", "p08", step=3)
     assert_valid(task, result)
@@ -67,6 +72,7 @@ def test_hand_built_task():
 
 @pytest.mark.parametrize("folder", ["generator-linear-enhsp", "generator-linear-patty",
                                     "generator-linear-processes-nyx"])
+@pytest.mark.shared
 def test_folders_without_a_plan_under_val_semantics(folder):
     """These need the fuel to last exactly (1000 - 20N + 20N): with VAL's plan end
     (the last action) and its 1e-4 slack on event conditions no plan exists; the
@@ -78,6 +84,7 @@ def test_folders_without_a_plan_under_val_semantics(folder):
     assert waiting == (folder == "generator-linear-enhsp")
 
 
+@pytest.mark.shared
 def test_explaining_no_plan_takes_no_longer_than_the_planning():
     """At the default bound of 40 steps, whether waiting would reach the goal is
     a search of its own that took minutes on this problem, where planning took a
@@ -96,6 +103,7 @@ def casplan(*args, **kw):
                           capture_output=True, text=True, timeout=120, **kw)
 
 
+@pytest.mark.shared
 def test_no_plan_is_reported_quickly(tmp_path):
     folder = BENCHMARKS / "generator-linear"
     problem = tmp_path / "p01.pddl"
@@ -110,6 +118,7 @@ def test_no_plan_is_reported_quickly(tmp_path):
     assert "no plan with at most 40 steps" in done.stderr and done.stdout == ""
 
 
+@pytest.mark.shared
 def test_command_line(tmp_path):
     folder = BENCHMARKS / "generator-linear"
     out = tmp_path / "plan.txt"
@@ -126,6 +135,7 @@ def test_command_line(tmp_path):
     assert json.loads(done.stdout)["left_out_statements"] == int(left_out.group(1))
 
 
+@pytest.mark.shared
 def test_output_never_overwrites_an_input(tmp_path):
     folder = tmp_path / "g"
     shutil.copytree(BENCHMARKS / "generator-linear", folder)
@@ -134,6 +144,7 @@ def test_output_never_overwrites_an_input(tmp_path):
     assert "generator" in (folder / "p01.pddl").read_text()
 
 
+@pytest.mark.shared
 def test_unsupported_task_is_a_one_line_error():
     folder = BENCHMARKS / "car-linear"
     done = casplan("plan", folder / "domain.pddl", folder / "p01.pddl", "--solver", "ezcsp")
@@ -141,6 +152,7 @@ def test_unsupported_task_is_a_one_line_error():
     assert "non-linear change" in done.stderr
 
 
+@pytest.mark.shared
 def test_encode_command():
     folder = BENCHMARKS / "generator-linear"
     done = casplan("encode", folder / "domain.pddl", folder / "p01.pddl", "--steps", 3)
@@ -157,6 +169,7 @@ def test_the_python_api_refuses_options_that_plan_nothing(options):
         PlannerOptions(**options)
 
 
+@pytest.mark.shared
 def test_time_limit_stops_grounding_a_large_horizon():
     """clingo cannot stop inside a grounding, so the planner stops between steps:
     utc2 p20 at 30 steps used to ground for minutes past a 0.5 s limit."""

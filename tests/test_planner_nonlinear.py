@@ -62,6 +62,7 @@ def nogoods(result) -> int:
     return result.progress[-1].stats["z3 nogoods"]
 
 
+@pytest.mark.shared
 def test_closed_form_encoding_of_the_car():
     """v' = a is linear once estim tracks a; d' = v is the exact polynomial
     d0 + v0*t + a/2*t^2 for the theory: the plan needs no approximation."""
@@ -74,6 +75,7 @@ def test_closed_form_encoding_of_the_car():
     assert result.flows == "exact"
 
 
+@pytest.mark.shared
 def test_theory_learns_nogoods_when_the_first_answer_is_infeasible(tmp_path):
     """To clingo-lpx a refuel's cubic contribution is free, so the first answer
     refuels all four tanks at once, and with a capacity of 1000 the fuel then
@@ -117,6 +119,7 @@ def test_discretised_flow_where_the_rate_depends_on_its_own_fluent(tmp_path):
     ("solar-rover-nonlinear", "p01"),      # charging E' = 0.0025 E^2 from a timed literal on
     ("generator-nonlinear-rate", "p08"),
 ])
+@pytest.mark.shared
 def test_plans_are_valid(folder, problem):
     assert_valid(*solve(folder, problem))
 
@@ -166,6 +169,7 @@ def test_numeric_solution_is_strictly_inside_its_bounds():
     assert found is not None and 2 <= float(found["x"]) ** 2 <= 3
 
 
+@pytest.mark.shared
 def test_generator_events_with_ptime_initialised(tmp_path):
     """generator-events as SMTPlan+ reads it (ptime starts at 0): the tank
     empties at a cube root, an event at an irrational time."""
@@ -179,6 +183,7 @@ def test_generator_events_with_ptime_initialised(tmp_path):
 
 @pytest.mark.parametrize("folder", ["generator-events", "car-linear-patty", "linear-race",
                                     "generator-nonlinear-enhsp"])
+@pytest.mark.shared
 def test_folders_without_a_plan_under_val_semantics(folder):
     """generator-events reads (ptime ?t), which its problems never initialise;
     in car-linear-patty and linear-race, VAL's slack makes (< (a) 0) true at
@@ -191,6 +196,7 @@ def test_folders_without_a_plan_under_val_semantics(folder):
     assert result.status == "bound"
 
 
+@pytest.mark.shared
 def test_stats_say_what_was_exact_and_what_the_theory_learned():
     folder = BENCHMARKS / "generator-nonlinear"
     done = casplan("plan", folder / "domain.pddl", folder / "p02.pddl", "--stats")

@@ -14,6 +14,7 @@ from casplan.task.expr import (ONE, TRUE, And, Atom, Compare, DurationVar, Equal
 
 from .corpus import BENCHMARKS, expected_failure, problem_pairs
 
+@pytest.mark.shared
 def test_every_benchmark_pair_parses_or_is_listed_as_broken():
     pairs = list(problem_pairs())
     assert len(pairs) > 600
@@ -217,6 +218,7 @@ def _pair(folder, problem="p01.pddl", domain="domain.pddl"):
     return d, parse_problem(str(BENCHMARKS / folder / problem), d)
 
 
+@pytest.mark.shared
 def test_hvac_air_flow_is_read_as_the_declared_air_hyphen_flow(capsys):
     """Choice: a used name that differs from exactly one declared name only in '_' versus
     '-' means that name (hvac's air_flow, hasp's total-cost); anything else undeclared is an error."""
@@ -227,6 +229,7 @@ def test_hvac_air_flow_is_read_as_the_declared_air_hyphen_flow(capsys):
     assert "undeclared function 'air_flow' read as the declared 'air-flow'" in capsys.readouterr().err
 
 
+@pytest.mark.shared
 def test_hasp_total_cost_and_implicit_process_rate(capsys):
     domain, problem = _pair("hasp")
     assert Fluent("total_cost") in problem.init_values
@@ -237,6 +240,7 @@ def test_hasp_total_cost_and_implicit_process_rate(capsys):
     assert "has no '#t': read as a rate" in err and "declared twice" in err
 
 
+@pytest.mark.shared
 def test_undeclared_functions_in_init_are_declared_and_undeclared_facts_ignored(capsys):
     domain, problem = _pair("generator-nonlinear-enhsp")
     assert problem.init_values[Fluent("uptime", ("gen_1",))] == 0
@@ -247,6 +251,7 @@ def test_undeclared_functions_in_init_are_declared_and_undeclared_facts_ignored(
     assert "undeclared predicate 'not_refueling' in :init is ignored" in err
 
 
+@pytest.mark.shared
 def test_linear_race_goal_reads_a_function_only_the_problem_gives(capsys):
     _, problem = _pair("linear-race")
     assert problem.init_values[Fluent("final_distance")] == 30000
@@ -255,6 +260,7 @@ def test_linear_race_goal_reads_a_function_only_the_problem_gives(capsys):
     assert "undeclared function 'max_speed' with 1 argument(s) is declared from this use" in err
 
 
+@pytest.mark.shared
 def test_negative_init_literals_and_bare_functions_in_init():
     _, problem = _pair("car-linear", "p02.pddl")
     assert problem.init_false == {Atom("engineblown")}
@@ -263,23 +269,27 @@ def test_negative_init_literals_and_bare_functions_in_init():
     assert problem.timed_literals == [TimedLiteral(Fraction(0), DeleteEffect(Atom("commsopen")))]
 
 
+@pytest.mark.shared
 def test_til_of_the_solar_rover():
     _, problem = _pair("solar-rover")
     assert problem.timed_literals == [TimedLiteral(Fraction(50), AddEffect(Atom("sunexposure")))]
 
 
+@pytest.mark.shared
 def test_metric_after_the_define_is_read(capsys):
     _, problem = _pair("descent-enhsp", "p20.pddl")
     assert problem.metric.expr == Fluent("total-time")
     assert "(:metric ...) after the end of the (define ...) form: read as part" in capsys.readouterr().err
 
 
+@pytest.mark.shared
 def test_negated_undeclared_goal_predicate_holds(capsys):
     _, problem = _pair("descent-enhsp", "p02.pddl")
     assert problem.goal == Atom("landed")
     assert "undeclared predicate 'crashed'" in capsys.readouterr().err
 
 
+@pytest.mark.shared
 def test_undeclared_domain_constants_must_be_problem_objects(capsys):
     domain, problem = _pair("chasing-cars-cc1")
     assert set(domain.undeclared_constants) == {"car4", "car5"}
@@ -287,12 +297,14 @@ def test_undeclared_domain_constants_must_be_problem_objects(capsys):
     assert "undeclared constant 'car5'" in capsys.readouterr().err
 
 
+@pytest.mark.shared
 def test_continuous_effects_outside_at_start_in_durative_actions():
     domain, _ = _pair("generator-nonlinear")
     refuel = next(a for a in domain.durative_actions if a.name == "refuel")
     assert {e.fluent.name for e in refuel.continuous_effects} == {"fuellevel", "ptime"}
 
 
+@pytest.mark.shared
 def test_duration_in_effect_of_drive():
     domain, _ = _pair("drive")
     (accelerate,) = domain.durative_actions

@@ -97,6 +97,7 @@ def test_pendulum_discretised_with_sin_at_every_sub_step(tmp_path):
     plan_and_validate(tmp_path, "pendulum")
 
 
+@pytest.mark.shared
 def test_haps_without_obstacles():
     """hasp p08: heading' = heading_rate, the position follows v cos(heading)
     and v sin(heading) plus the wind. From the linear solution the numerical
