@@ -2,13 +2,40 @@
 
 Times and durations are exact rationals when they come from the planner and
 the decimal text's exact value when read from a file, so that nothing is
-rounded twice; the standard text format prints three decimals by default.
+rounded twice; the standard text format prints three decimals by default,
+``str`` the exact values.
+
+Called, this module plans: ``casplan.plan(task, max_steps=20)`` (see ``__call__``).
 """
 from __future__ import annotations
 
+import sys
 from fractions import Fraction
 
+from . import CallableModule
 from .record import record
+
+
+def decimal(x: Fraction, most: int = 12) -> str:
+    """``x`` in decimal with the fewest digits (up to ``most``) that give it exactly,
+    or rounded to ``most`` digits where it has no shorter expansion."""
+    x = Fraction(x)
+    digits = next((d for d in range(most + 1) if (x * 10**d).denominator == 1), most)
+    scaled = round(abs(x) * 10**digits)
+    whole, part = divmod(scaled, 10**digits)
+    sign = "-" if x < 0 and scaled else ""
+    return f"{sign}{whole}.{part:0{digits}d}" if digits else f"{sign}{whole}"
+
+
+def exact(x: Fraction) -> str:
+    """``x`` exactly: its decimal where that is finite, else ``p/q``."""
+    x = Fraction(x)
+    rest, twos, fives = x.denominator, 0, 0
+    while rest % 2 == 0:
+        rest, twos = rest // 2, twos + 1
+    while rest % 5 == 0:
+        rest, fives = rest // 5, fives + 1
+    return decimal(x, max(twos, fives)) if rest == 1 else str(x)
 
 
 @record(frozen=True)
@@ -24,6 +51,10 @@ class PlanStep:
             text += f" [{float(self.duration):.{digits}f}]"
         return text
 
+    def __str__(self) -> str:
+        duration = "" if self.duration is None else f" [{exact(self.duration)}]"
+        return f"{exact(self.time)}: ({self.name}){duration}"
+
 
 @record(frozen=True)
 class Plan:
@@ -35,3 +66,27 @@ class Plan:
 
     def makespan(self) -> Fraction:
         return max((s.time + (s.duration or 0) for s in self.steps), default=Fraction(0))
+
+    def __iter__(self):
+        return iter(sorted(self.steps, key=lambda s: s.time))
+
+    def __len__(self) -> int:
+        return len(self.steps)
+
+    def __str__(self) -> str:
+        """The plan with exact times (``1/3`` where a time has no finite decimal)."""
+        return "".join(f"{step}\n" for step in self)
+
+
+def __call__(task, options=None, on_progress=None, **fields):
+    """Plan for ``task``: ``casplan.planner.plan`` with ``options``, or with
+    PlannerOptions made of ``fields`` (``max_steps=20``, ``time_limit=60``, ...)."""
+    from .planner import PlannerOptions, plan
+    if options is None:
+        options = PlannerOptions(**fields)
+    elif fields:
+        raise TypeError("give either options or PlannerOptions fields, not both")
+    return plan(task, options, on_progress)
+
+
+sys.modules[__name__].__class__ = CallableModule

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from operator import attrgetter
 from types import CodeType, FunctionType
-from typing import Any, Callable
+from typing import Any, Callable, dataclass_transform
 
 
 class FrozenInstanceError(AttributeError):
@@ -33,6 +33,7 @@ def field(*, default_factory: Callable[[], Any]) -> Any:
     return _Factory(default_factory)
 
 
+@dataclass_transform(field_specifiers=(field,))     # type checkers see records as dataclasses
 def record(cls=None, /, *, frozen: bool = False, slots: bool = False, eq: bool = True):
     """Give ``cls`` an ``__init__`` over its annotated fields, a ``__repr__``,
     and value equality (with a hash when frozen), like ``dataclass``."""

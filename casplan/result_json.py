@@ -11,23 +11,10 @@ from __future__ import annotations
 from fractions import Fraction
 from pathlib import Path
 
+from .plan import decimal
+
 SCHEMA_VERSION = 1
 SCHEMA_FILE = Path(__file__).with_name("plan-result.schema.json")
-
-
-def decimal(x: Fraction, most: int = 12) -> str:
-    """``x`` in decimal with the fewest digits (up to ``most``) that give it exactly,
-    or rounded to ``most`` digits where it has no shorter expansion."""
-    x = Fraction(x)
-    digits = next((d for d in range(most + 1) if (x * 10**d).denominator == 1), most)
-    scaled = round(abs(x) * 10**digits)
-    whole, part = divmod(scaled, 10**digits)
-    sign = "-" if x < 0 and scaled else ""
-    return f"{sign}{whole}.{part:0{digits}d}" if digits else f"{sign}{whole}"
-
-
-def exact(x: Fraction) -> str:
-    return str(Fraction(x))
 
 
 def _steps(found, written) -> list[dict]:
@@ -43,10 +30,10 @@ def _steps(found, written) -> list[dict]:
         text = printed[step.name][seen.get(step.name, 0)]
         seen[step.name] = seen.get(step.name, 0) + 1
         name, *arguments = step.name.split()
-        out.append({"time": decimal(text.time), "time_exact": exact(step.time),
+        out.append({"time": decimal(text.time), "time_exact": str(Fraction(step.time)),
                     "action": name, "arguments": arguments,
                     "duration": None if step.duration is None else decimal(text.duration),
-                    "duration_exact": None if step.duration is None else exact(step.duration)})
+                    "duration_exact": None if step.duration is None else str(Fraction(step.duration))})
     return out
 
 
@@ -61,7 +48,7 @@ def plan_result(result, task, text: str | None, files: dict[str, str], semantics
         written = read_plan(text, task)
         plan = _steps(result.plan, written)
         makespan = {"decimal": decimal(written.makespan()),
-                    "exact": exact(result.plan.makespan())}
+                    "exact": str(Fraction(result.plan.makespan()))}
     if task.metric is not None:
         value = None
         if result.report is not None and result.report.valid and text is not None:

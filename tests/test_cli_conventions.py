@@ -11,7 +11,8 @@ from pathlib import Path
 import jsonschema
 
 import casplan
-from casplan.result_json import SCHEMA_FILE, decimal
+from casplan.plan import decimal
+from casplan.result_json import SCHEMA_FILE
 
 DATA = Path(__file__).parent / "data" / "tank"
 TANK = DATA / "domain.pddl", DATA / "problem.pddl"

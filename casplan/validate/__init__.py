@@ -1,6 +1,12 @@
-"""casplan's plan validator: PDDL+ semantics as VAL implements them."""
+"""casplan's plan validator: PDDL+ semantics as VAL implements them.
+Called, this module validates: ``casplan.validate(task, plan, tolerance)``."""
+import sys
+
+from .. import CallableModule
 from .planfile import read_plan
 from .report import Report
 from .simulate import validate
 
 __all__ = ["read_plan", "validate", "Report"]
+__call__ = validate
+sys.modules[__name__].__class__ = CallableModule
