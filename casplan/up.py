@@ -157,7 +157,12 @@ def _task(problem):
         domain, problem_file = os.path.join(folder, "domain.pddl"), os.path.join(folder, "problem.pddl")
         writer.write_domain(domain)
         writer.write_problem(problem_file)
-        task = load_task(domain, problem_file)
+        try:
+            task = load_task(domain, problem_file)
+        except CasplanError as error:     # the files are gone with the folder: say whose
+            error.location = error.location and error.location.replace(
+                folder + os.sep, "unified-planning's PDDL ")
+            raise
     return task, _Names(problem, writer)
 
 

@@ -69,6 +69,16 @@ def test_no_plan_within_the_bound_is_not_a_proof():
     assert "no plan with at most 2 steps" in result.log_messages[0].message
 
 
+def test_what_the_kinds_cannot_say_is_unsupported_with_the_reason(tmp_path):
+    domain = tmp_path / "domain.pddl"
+    domain.write_text((TANK / "domain.pddl").read_text().replace(
+        "(>= (level) 8)", "(>= (* (level) (level)) 64)"))
+    problem, result = solve(domain, TANK / "problem.pddl")
+    assert result.status == PlanGenerationResultStatus.UNSUPPORTED_PROBLEM
+    message = result.log_messages[0].message
+    assert message.startswith("unified-planning's PDDL domain.pddl:") and "not linear" in message
+
+
 def test_supported_kind_is_what_casplan_handles():
     from unified_planning.model import ProblemKind
     engine = casplan.up.CasplanEngine
