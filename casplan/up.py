@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+from contextlib import contextmanager
 from fractions import Fraction
 
 import unified_planning as up
@@ -100,8 +101,8 @@ class CasplanEngine(up.engines.Engine, OneshotPlannerMixin, PlanValidatorMixin):
         from .record import replace
         options = self.options if timeout is None else replace(self.options, time_limit=timeout)
         try:
-            task, names = _task(problem)
-            result = plan(task, options)
+            with _task(problem) as (task, names):
+                result = plan(task, options)
         except CasplanError as error:
             return PlanGenerationResult(PlanGenerationResultStatus.UNSUPPORTED_PROBLEM, None,
                                         NAME, log_messages=[_log(LogLevel.ERROR, str(error))])
@@ -117,8 +118,8 @@ class CasplanEngine(up.engines.Engine, OneshotPlannerMixin, PlanValidatorMixin):
     def _validate(self, problem, plan) -> ValidationResult:
         from .validate import validate
         try:
-            task, names = _task(problem)
-            report = validate(task, from_up(plan, names), self.options.tolerance)
+            with _task(problem) as (task, names):
+                report = validate(task, from_up(plan, names), self.options.tolerance)
         except CasplanError as error:
             return ValidationResult(ValidationResultStatus.UNKNOWN, NAME,
                                     [_log(LogLevel.ERROR, str(error))])
@@ -149,8 +150,10 @@ class _Names:
         return self.writer.get_pddl_name(item).lower()
 
 
+@contextmanager
 def _task(problem):
-    """casplan's ground task of a unified-planning problem, via PDDL text."""
+    """casplan's ground task of a unified-planning problem, via PDDL text, with the
+    names between the two; a CasplanError inside names its place in that text."""
     from .task import load_task
     writer = PDDLWriter(problem)
     with tempfile.TemporaryDirectory(prefix="casplan-up-") as folder:
@@ -158,12 +161,11 @@ def _task(problem):
         writer.write_domain(domain)
         writer.write_problem(problem_file)
         try:
-            task = load_task(domain, problem_file)
-        except CasplanError as error:     # the files are gone with the folder: say whose
+            yield load_task(domain, problem_file), _Names(problem, writer)
+        except CasplanError as error:
             error.location = error.location and error.location.replace(
                 folder + os.sep, "unified-planning's PDDL ")
             raise
-    return task, _Names(problem, writer)
 
 
 def to_up(found: Plan, names: _Names, environment=None) -> TimeTriggeredPlan:
