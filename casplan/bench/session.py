@@ -224,60 +224,13 @@ class _Runner:
         return Run(instance.family, instance.name, planner.name, settings.mode, "skipped", reason=reason)
 
     def _execute(self, instance: Instance, planner: Planner) -> Run:
-        settings = self.settings
-        base = settings.logs / instance.family / f"{instance.name}.{planner.name}"
-        base.parent.mkdir(parents=True, exist_ok=True)
-        out, err = _log(base, "stdout"), _log(base, "stderr")
-        m = measure(planner.command_for(instance), out, err, settings.time_limit,
-                    env=own_environment() if planner.is_casplan else None)
-        stdout = out.read_text(errors="replace")
-        stderr = err.read_text(errors="replace")
-        found = extract(stdout, self._vocabulary(instance.domain))
-        status = _status(m, found, planner.is_casplan)
-        common = dict(family=instance.family, instance=instance.name, planner=planner.name,
-                      mode=settings.mode, status=status, wall=round(m.wall, 3),
-                      memory=round(m.max_rss / 2**20, 1), exit_code=m.exit_code)
-        if status != "solved":
-            reason = (f"time limit {settings.time_limit:g} s" if status == "timeout"
-                      else _one_line(found.message) if found.message else _reason(stdout, stderr, m))
-            return Run(**common, reason=reason)
-        plan = found.plan()
-        plan_file = _log(base, "plan")
-        plan_file.write_text(found.text())
-        verdict, metric, reason = self._validate(instance, plan_file, base)
-        horizon = found.horizon
-        if horizon is None and planner.is_casplan and settings.mode == "fixed":
-            horizon = settings.steps
-        return Run(**common, verdict=verdict, horizon=horizon, plan_length=len(plan.steps),
-                   makespan=float(plan.makespan()), metric=metric, reason=reason)
+        return execute(instance, planner, self.settings, self._vocabulary(instance.domain))
 
     def _vocabulary(self, domain: Path) -> Vocabulary:
         with self.lock:
             if domain not in self.vocabularies:
-                try:               # the parser's warnings are in the planner's own stderr already
-                    with contextlib.redirect_stderr(io.StringIO()):
-                        self.vocabularies[domain] = Vocabulary.of_domain(domain)
-                except CasplanError:      # unreadable domain: keep every name, the validator will say
-                    self.vocabularies[domain] = Vocabulary(frozenset(), frozenset())
+                self.vocabularies[domain] = vocabulary_of(domain)
             return self.vocabularies[domain]
-
-    def _validate(self, instance: Instance, plan_file: Path, base: Path) -> tuple[str, float | None, str]:
-        """The validation step in its own process: (verdict, metric, reason)."""
-        q = shlex.quote
-        command = (f"{q(sys.executable)} -m casplan.bench.check {q(str(instance.domain))} "
-                   f"{q(str(instance.problem))} {q(str(plan_file))} {self.settings.tolerance}")
-        out, err = _log(base, "check.stdout"), _log(base, "check.stderr")
-        m = measure(command, out, err, self.settings.time_limit, env=own_environment())
-        stdout = out.read_text(errors="replace")
-        if m.timed_out:
-            return "unchecked", None, f"validator: time limit {self.settings.time_limit:g} s"
-        if m.exit_code != 0:
-            return "unchecked", None, "validator: " + _reason(stdout, err.read_text(errors="replace"), m)
-        report = json.loads(stdout)
-        if report["verdict"] == "valid":
-            return "valid", report["metric"], ""
-        verdict = "invalid" if report["verdict"] == "invalid" else "unchecked"
-        return verdict, None, _one_line(f"{report['category']}: {report['message']}")
 
     def _report(self, done: int, instance: Instance, run: Run) -> None:
         words = [f"[{done}/{self.total}]", instance.label, run.planner, run.status]
@@ -288,6 +241,66 @@ class _Runner:
         if run.reason and not run.validated:
             words.append(f"({run.reason})")
         print(" ".join(words), file=self.progress, flush=True)
+
+
+def vocabulary_of(domain: Path) -> Vocabulary:
+    """What the domain says about names in a plan; every name kept for a domain
+    casplan cannot read (the validator will say what is wrong with it)."""
+    try:                   # the parser's warnings are in the planner's own stderr already
+        with contextlib.redirect_stderr(io.StringIO()):
+            return Vocabulary.of_domain(domain)
+    except CasplanError:
+        return Vocabulary(frozenset(), frozenset())
+
+
+def execute(instance: Instance, planner: Planner, settings: Settings, vocabulary: Vocabulary) -> Run:
+    """One planner on one instance: measured, its plan extracted and validated (a
+    session's run, and ``casplan.bench.one``'s for campaigns on Downward Lab)."""
+    base = settings.logs / instance.family / f"{instance.name}.{planner.name}"
+    base.parent.mkdir(parents=True, exist_ok=True)
+    out, err = _log(base, "stdout"), _log(base, "stderr")
+    m = measure(planner.command_for(instance), out, err, settings.time_limit,
+                env=own_environment() if planner.is_casplan else None)
+    stdout = out.read_text(errors="replace")
+    stderr = err.read_text(errors="replace")
+    found = extract(stdout, vocabulary)
+    status = _status(m, found, planner.is_casplan)
+    common = dict(family=instance.family, instance=instance.name, planner=planner.name,
+                  mode=settings.mode, status=status, wall=round(m.wall, 3),
+                  memory=round(m.max_rss / 2**20, 1), exit_code=m.exit_code)
+    if status != "solved":
+        reason = (f"time limit {settings.time_limit:g} s" if status == "timeout"
+                  else _one_line(found.message) if found.message else _reason(stdout, stderr, m))
+        return Run(**common, reason=reason)
+    plan = found.plan()
+    plan_file = _log(base, "plan")
+    plan_file.write_text(found.text())
+    verdict, metric, reason = _validate(plan_file, base, instance, settings)
+    horizon = found.horizon
+    if horizon is None and planner.is_casplan and settings.mode == "fixed":
+        horizon = settings.steps
+    return Run(**common, verdict=verdict, horizon=horizon, plan_length=len(plan.steps),
+               makespan=float(plan.makespan()), metric=metric, reason=reason)
+
+
+def _validate(plan_file: Path, base: Path, instance: Instance,
+              settings: Settings) -> tuple[str, float | None, str]:
+    """The validation step in its own process: (verdict, metric, reason)."""
+    q = shlex.quote
+    command = (f"{q(sys.executable)} -m casplan.bench.check {q(str(instance.domain))} "
+               f"{q(str(instance.problem))} {q(str(plan_file))} {settings.tolerance}")
+    out, err = _log(base, "check.stdout"), _log(base, "check.stderr")
+    m = measure(command, out, err, settings.time_limit, env=own_environment())
+    stdout = out.read_text(errors="replace")
+    if m.timed_out:
+        return "unchecked", None, f"validator: time limit {settings.time_limit:g} s"
+    if m.exit_code != 0:
+        return "unchecked", None, "validator: " + _reason(stdout, err.read_text(errors="replace"), m)
+    report = json.loads(stdout)
+    if report["verdict"] == "valid":
+        return "valid", report["metric"], ""
+    verdict = "invalid" if report["verdict"] == "invalid" else "unchecked"
+    return verdict, None, _one_line(f"{report['category']}: {report['message']}")
 
 
 def _log(base: Path, suffix: str) -> Path:

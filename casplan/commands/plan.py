@@ -96,6 +96,8 @@ def run(args) -> int:
         from ..result_json import plan_result
         print(json.dumps(plan_result(result, task, text,
                                      {"domain": args.domain, "problem": args.problem},
+                                     # the one place the semantics is read: --semantics
+                                     # where the command has it, VAL's otherwise
                                      semantics=getattr(args, "semantics", "val"),
                                      times=times), indent=2))
     elif text is not None:
