@@ -18,10 +18,13 @@ from fractions import Fraction
 from typing import Callable
 
 from .encode.facts import VARIANTS, Encoding, Options, encode
+from .encode.objective import Objective, objective
 from .errors import UnsupportedError
 from .plan import Plan, PlanStep
 from .record import field, record
-from .task.model import DurativeAction, Task
+from .task.expr import evaluate
+from .task.model import TOTAL_TIME, DurativeAction, Task
+from .validate import validate
 
 MAX_EXPANSIONS = 20
 DEFAULT_VARIANT = "estim"      # same as basic where no fluent is tracked; see bench/RESULTS.md
@@ -38,6 +41,7 @@ class PlannerOptions:
     tolerance: float = 0.01          # VAL's -t, used to validate and to separate happenings
     symmetry: bool = True
     statistics: bool = True          # solver statistics per horizon (about 0.5 ms each)
+    optimise: bool = False           # go on for plans with a better metric (total-time if none)
 
     def __post_init__(self) -> None:
         """ValueError for options that plan nothing (the command line refuses them
@@ -77,6 +81,9 @@ class Result:
     flows: str = "exact"             # how the plan's flows were computed
     parts: dict = field(default_factory=dict)         # kind of contribution -> which
     left_out: int = 0                # statements of base.lp that cannot apply to the task
+    metric: Fraction | float | None = None   # the plan's value of the metric (VAL's final value)
+    objective: str = ""              # the metric ('minimize (total-time)' for optimise without one)
+    optimality: str = ""             # with optimise: what the search proved about the plan
 
 
 class Deadline:
@@ -98,85 +105,215 @@ def horizons(options: PlannerOptions) -> list[int]:
 
 
 def plan(task: Task, options: PlannerOptions = PlannerOptions(),
-         on_progress: Callable[[Progress], None] | None = None) -> Result:
+         on_progress: Callable[[Progress], None] | None = None,
+         on_plan: Callable[[Result], None] | None = None) -> Result:
     """Search for a validated plan of ``task`` (UnsupportedError for tasks the
-    encoding cannot express)."""
-    from .validate import validate
-    deadline = Deadline(options.time_limit)
-    times: dict[str, float] = {}
-    started = time.perf_counter()
-    encoding = encode(task, Options(variant=options.variant,
-                                    separation=Fraction(str(options.tolerance)),
-                                    symmetry=options.symmetry,
-                                    idle_tail=options.steps is not None or options.step > 1))
-    times["encode"] = time.perf_counter() - started
-    solver = _solver(encoding, options)
-    statistics = solver.statistics if options.statistics else dict
-    times["setup"] = solver.setup_time
-    progress: list[Progress] = []
-
-    def note(p: Progress) -> None:
-        progress.append(p)
-        if on_progress:
-            on_progress(p)
-
-    refinements = {"checkpoint": 0, "discretise": 0, "forbid": 0}
-    seen: dict = {}          # where unforeseen switches got checkpoints (expansion.refinement)
-
-    def result(found, status, steps, message="", report=None, flows="exact") -> Result:
-        return Result(found, status, steps, message, progress, times, report, refinements, flows,
-                      encoding.flows.kinds, encoding.left_out)
-
-    last = 0
+    encoding cannot express); ``on_plan`` gets each validated plan the moment it
+    is found (with ``options.optimise``, every one better than the last)."""
+    search = _Search(task, options, on_progress)
+    if options.optimise:
+        return _optimise(search, on_plan)
     for steps in horizons(options):
-        last = steps
+        found = search.horizon(steps)
+        if found is not None:
+            if on_plan and found.plan is not None:
+                on_plan(found)
+            return found
+    return search.no_plan(steps)
+
+
+def _optimise(search: _Search, on_plan: Callable[[Result], None] | None) -> Result:
+    """Plans with a better metric until no better one exists within the bound
+    (or the time limit ends the search): each horizon is searched again, below
+    the best value so far, until it has no plan better by the improvement step
+    (the tolerance). Below that step, bounds further down are tried (a cut that
+    doubles after each success, halved between the last success and the last
+    failure), so that a metric that improves in small continuous steps takes
+    a logarithmic number of searches, not one per step."""
+    goal = objective(search.encoding)
+    solver = search.solver
+    solver.optimise(goal)
+    step = Fraction(str(search.options.tolerance))
+    best: Result | None = None
+    trials = 0
+    for steps in horizons(search.options):
+        cut, unreached = step, None     # a cost no plan of this horizon reaches
+        while True:
+            guard = None
+            if best is not None:
+                cost = goal.cost(best.metric)
+                target = cost - cut
+                if unreached is not None:
+                    if unreached >= cost - step:
+                        break
+                    target = max(min(target, (unreached + cost) / 2), unreached)
+                if target < cost - step:
+                    trials += 1
+                    guard = f"better({trials})"
+                    solver.stand("trial", f"trial{trials}", goal.bound(target, f"trial{trials}", guard),
+                                 guard)
+            found = search.horizon(steps)
+            if guard is not None:
+                solver.withdraw("trial", guard)
+            if found is not None and found.status == "timeout":
+                if best is None:
+                    return found
+                return search.finish(best, "best found within the time limit")
+            if found is None:
+                if guard is None:
+                    break           # no plan better by a step: the next horizon
+                unreached, cut = target, step
+                continue
+            found.metric = metric_value(search.task, goal, found.report)
+            found.objective = goal.describe()
+            if on_plan:
+                on_plan(found)
+            best = found
+            cut *= 2
+            bounds = len(search.progress)
+            solver.stand("bound", f"bound{bounds}",
+                         goal.bound(goal.cost(best.metric) - step, f"bound{bounds}"))
+    if best is None:
+        return search.no_plan(steps)
+    return search.finish(best, search.optimality(steps))
+
+
+def metric_value(task: Task, goal: Objective, report) -> Fraction:
+    """The metric of a validated plan, from the validator's final state (total-time
+    exactly; an expression of fluents as the validator's floats compute it)."""
+    if goal.metric.expr == TOTAL_TIME:
+        return Fraction(report.time)
+    values = {**task.static_values, **report.state, TOTAL_TIME: float(report.time)}
+    return Fraction(evaluate(goal.metric.expr, values)).limit_denominator(10**9)
+
+
+class _Search:
+    """One planning run: the encoding, its solver, the time limit, and what
+    happened at each horizon."""
+
+    def __init__(self, task: Task, options: PlannerOptions,
+                 on_progress: Callable[[Progress], None] | None):
+        self.task, self.options, self.on_progress = task, options, on_progress
+        self.deadline = Deadline(options.time_limit)
+        self.times: dict[str, float] = {}
+        started = time.perf_counter()
+        self.encoding = encode(task, Options(variant=options.variant,
+                                             separation=Fraction(str(options.tolerance)),
+                                             symmetry=options.symmetry,
+                                             idle_tail=options.steps is not None or options.step > 1))
+        self.times["encode"] = time.perf_counter() - started
+        self.solver = _solver(self.encoding, options)
+        self.statistics = self.solver.statistics if options.statistics else dict
+        self.times["setup"] = self.solver.setup_time
+        self.progress: list[Progress] = []
+        self.refinements = {"checkpoint": 0, "discretise": 0, "forbid": 0}
+        self.seen: dict = {}      # where unforeseen switches got checkpoints (expansion.refinement)
+        self.abandoned: list[int] = []   # horizons given up after MAX_EXPANSIONS refinements
+        self.approximate = False         # a plan relied on discretised flows
+
+    def note(self, p: Progress) -> None:
+        self.progress.append(p)
+        if self.on_progress:
+            self.on_progress(p)
+
+    def result(self, found: Plan | None, status: str, steps: int, message: str = "",
+               report=None, flows: str = "exact") -> Result:
+        return Result(plan=found, status=status, steps=steps, message=message,
+                      progress=self.progress, times=self.times, report=report,
+                      refinements=self.refinements, flows=flows,
+                      parts=self.encoding.flows.kinds, left_out=self.encoding.left_out)
+
+    def horizon(self, steps: int) -> Result | None:
+        """Solve one horizon until a candidate is validated (a Result with status
+        'plan'), the time runs out ('timeout'), or no candidate is left (None);
+        a rejected candidate refines the encoding and the horizon is solved again."""
+        solver, deadline = self.solver, self.deadline
         ground = solver.extend(steps - 1, deadline=deadline.end)
         for _ in range(MAX_EXPANSIONS + 1):
             if deadline.passed():
-                note(Progress(steps, "timeout", ground, 0.0, {}))
-                return result(None, "timeout", steps, "time limit reached")
+                self.note(Progress(steps, "timeout", ground, 0.0, {}))
+                return self.result(None, "timeout", steps, "time limit reached")
             status, answer, solve_time = solver.solve(deadline.left())
             if status == "timeout":
-                note(Progress(steps, "timeout", ground, solve_time, statistics()))
-                return result(None, "timeout", steps, "time limit reached")
+                self.note(Progress(steps, "timeout", ground, solve_time, self.statistics()))
+                return self.result(None, "timeout", steps, "time limit reached")
             if status == "unsat":
-                note(Progress(steps, "no plan", ground, solve_time, statistics()))
-                break
-            found = extract(encoding, answer)
+                self.note(Progress(steps, "no plan", ground, solve_time, self.statistics()))
+                return None
+            found = extract(self.encoding, answer)
             checked = time.perf_counter()
-            report = validate(task, found, options.tolerance)
-            times["validate"] = times.get("validate", 0.0) + time.perf_counter() - checked
+            report = validate(self.task, found, self.options.tolerance)
+            self.times["validate"] = self.times.get("validate", 0.0) + time.perf_counter() - checked
             if report.valid:
-                note(Progress(steps, "plan", ground, solve_time, statistics()))
-                approximate = any(a.name == "inflow" and not
-                                  encoding.flows.contexts[a.arguments[0].number].exact
+                self.note(Progress(steps, "plan", ground, solve_time, self.statistics()))
+                contexts = self.encoding.flows.contexts
+                approximate = any(a.name == "inflow" and not contexts[a.arguments[0].number].exact
                                   for a in answer.atoms)
-                return result(found, "plan", steps, report=report,
-                              flows=f"approximate ({solver.approximation.describe()})"
-                              if approximate else "exact")
-            note(Progress(steps, f"rejected ({report.category}: {report.message})", ground,
-                          solve_time, statistics()))
-            started = time.perf_counter()
-            from .encode.expansion import forbid, refinement    # (most plans need none)
-            step = refinement(encoding, answer, report, len(progress), seen)
-            if step.kind == "discretise" and not solver.approximation.refine():
-                step = forbid(encoding, answer, len(progress))
-            refinements[step.kind] += 1
-            if step.kind != "discretise":
-                solver.refine(step.text, step.parts)
-            ground = time.perf_counter() - started
-    message = f"no plan with at most {last} steps"
-    # whether waiting would reach the goal only explains the failure, and it is
-    # a search of its own at the largest horizon, which can take minutes where
-    # the planning took a second (generator-linear-patty p01): it gets as long
-    # as the planning took, at least a second, and nothing past the deadline
-    explaining = max(1.0, time.perf_counter() - deadline.began)
-    if deadline.end is not None:
-        explaining = min(explaining, deadline.left())
-    if task.processes and not deadline.passed() and solver.solve_ending_by_waiting(explaining):
-        message += (f"; with {last} steps the goal is reached only by waiting after the last "
-                    "happening, and a PDDL+ plan ends at its last happening (as in VAL)")
-    return result(None, "bound", last, message)
+                self.approximate |= approximate
+                done = self.result(found, "plan", steps, report=report,
+                                   flows=f"approximate ({solver.approximation.describe()})"
+                                   if approximate else "exact")
+                if self.task.metric is not None:
+                    done.metric, done.objective = report.metric, \
+                        f"{self.task.metric.direction} {self.task.metric.expr}"
+                return done
+            self.note(Progress(steps, f"rejected ({report.category}: {report.message})", ground,
+                               solve_time, self.statistics()))
+            ground = self.refine(answer, report)
+        self.abandoned.append(steps)
+        return None
+
+    def refine(self, answer, report) -> float:
+        """Refine the encoding after ``report`` rejected ``answer``; the time it took."""
+        started = time.perf_counter()
+        from .encode.expansion import forbid, refinement    # (most plans need none)
+        step = refinement(self.encoding, answer, report, len(self.progress), self.seen)
+        if step.kind == "discretise" and not self.solver.approximation.refine():
+            step = forbid(self.encoding, answer, len(self.progress))
+        self.refinements[step.kind] += 1
+        if step.kind != "discretise":
+            self.solver.refine(step.text, step.parts)
+        return time.perf_counter() - started
+
+    def no_plan(self, last: int) -> Result:
+        """The answer when no horizon up to ``last`` has a plan, and why if known."""
+        message = f"no plan with at most {last} steps"
+        if self.abandoned:
+            message = (f"no plan found with at most {last} steps (the search gave up on "
+                       f"{_horizons(self.abandoned)} after {MAX_EXPANSIONS} refinements each, "
+                       "so a plan there is not ruled out)")
+        # whether waiting would reach the goal only explains the failure, and it is
+        # a search of its own at the largest horizon: it gets as long as the
+        # planning took, at least a second, and nothing past the deadline
+        deadline = self.deadline
+        explaining = max(1.0, time.perf_counter() - deadline.began)
+        if deadline.end is not None:
+            explaining = min(explaining, deadline.left())
+        if self.task.processes and not deadline.passed() and \
+                self.solver.solve_ending_by_waiting(explaining):
+            message += (f"; with {last} steps the goal is reached only by waiting after the last "
+                        "happening, and a PDDL+ plan ends at its last happening (as in VAL)")
+        return self.result(None, "bound", last, message)
+
+    def finish(self, best: Result, optimality: str) -> Result:
+        """The best plan, with what the search proved about it and all it did."""
+        best.optimality, best.progress, best.times = optimality, self.progress, self.times
+        return best
+
+    def optimality(self, last: int) -> str:
+        """What the search proved about the last plan once no better one was found."""
+        if self.abandoned:
+            return (f"best found with at most {last} steps (not proved optimal: the search "
+                    f"gave up on {_horizons(self.abandoned)})")
+        if self.approximate:
+            return (f"best found with at most {last} steps (not proved optimal: discretised "
+                    "flows may miss plans)")
+        return f"optimal within {last} steps"
+
+
+def _horizons(steps: list[int]) -> str:
+    return ("the horizon of " if len(steps) == 1 else "the horizons of ") + \
+        ", ".join(map(str, steps)) + " steps"
 
 
 def _solver(encoding: Encoding, options: PlannerOptions):

@@ -10,6 +10,7 @@ from __future__ import annotations
 import sys
 import time
 
+from ..task.expr import format_number
 from . import check_output, positive_int, positive_number
 
 HELP = "find a validated plan for DOMAIN and PROBLEM"
@@ -39,6 +40,11 @@ def configure(parser) -> None:
                              "are at least T apart (default 0.01)")
     parser.add_argument("--no-symmetry", action="store_true",
                         help="do not order interchangeable objects")
+    parser.add_argument("--optimise", "--optimize", action="store_true",
+                        help="after the first plan, search for plans with a better metric (by at "
+                             "least the tolerance; total-time where the problem has no metric) "
+                             "until none is left within the bound or the time limit; each one "
+                             "found is reported on stderr and written to -o at once")
     parser.add_argument("--stats", action="store_true", help="sizes and times of every stage on stderr")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
 
@@ -54,7 +60,8 @@ def run(args) -> int:
     options = PlannerOptions(variant=args.encoding or DEFAULT_VARIANT, solver=args.solver,
                              steps=args.steps, max_steps=args.max_steps, step=args.step,
                              time_limit=args.time_limit, tolerance=args.tolerance,
-                             symmetry=not args.no_symmetry, statistics=args.stats or args.json)
+                             symmetry=not args.no_symmetry, statistics=args.stats or args.json,
+                             optimise=args.optimise)
 
     def progress(p) -> None:
         print(f"casplan: {p.steps} steps: ground {p.ground_time:.3f} s, solve "
@@ -62,10 +69,24 @@ def run(args) -> int:
         if args.stats:
             print("casplan:   " + ", ".join(f"{k} {v}" for k, v in p.stats.items()), file=sys.stderr)
 
-    result = plan(task, options, progress)
+    def improved(found) -> None:
+        """Anytime output: each better plan on stderr, and in the -o file at once."""
+        happenings = sum(1 if s.duration is None else 2 for s in found.plan.steps)
+        print(f"casplan: plan with metric {format_number(found.metric)} ({found.objective}), "
+              f"{happenings} happenings, after {time.perf_counter() - started:.2f} s",
+              file=sys.stderr)
+        if args.output:
+            failure = _write(args.output, printed(task, found.plan, args.tolerance))
+            if failure:
+                raise failure
+
+    result = plan(task, options, progress, improved if args.optimise else None)
     text = None
     if result.plan is not None:
         text = printed(task, result.plan, args.tolerance)
+        if result.metric is not None:
+            print(f"casplan: metric {format_number(result.metric)} ({result.objective})"
+                  + (f": {result.optimality}" if result.optimality else ""), file=sys.stderr)
     total = time.perf_counter() - started
     if args.stats:
         times = {"parse+ground": loaded, **result.times, "total": total}
@@ -73,7 +94,8 @@ def run(args) -> int:
               file=sys.stderr)
         for line in _flow_report(result):
             print("casplan: " + line, file=sys.stderr)
-    failure = _write(args.output, text) if args.output and text is not None else None
+    failure = _write(args.output, text) if args.output and text is not None \
+        and not args.optimise else None
     if args.json:
         import json
         print(json.dumps(_as_json(result, text, loaded, total), indent=2))
@@ -89,11 +111,36 @@ def run(args) -> int:
 def _write(path: str, text: str):
     """Write the plan to ``path`` before stdout (whose reader may be gone); a
     failure (the disk full, the directory gone since the check) is returned, to
-    be raised once the plan is on stdout, so that the plan is not lost."""
+    be raised once the plan is on stdout, so that the plan is not lost. A
+    regular file (or a new one) is written through a file beside it that then
+    replaces it whole, so that it never holds half a plan, even when the process
+    is killed; anything else (a device, a pipe) is written as it is."""
+    import os
+    import stat
+    import tempfile
     from ..errors import CasplanError
+    target = os.path.realpath(path)     # a symbolic link stays one
     try:
-        with open(path, "w", encoding="utf-8") as file:
-            file.write(text)
+        try:
+            mode = os.stat(target).st_mode
+        except FileNotFoundError:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = stat.S_IFREG | (0o666 & ~umask)
+        if not stat.S_ISREG(mode):
+            with open(target, "w", encoding="utf-8") as file:
+                file.write(text)
+            return None
+        handle, temporary = tempfile.mkstemp(prefix=".casplan-", suffix=".plan",
+                                             dir=os.path.dirname(target))
+        try:
+            with os.fdopen(handle, "w", encoding="utf-8") as file:
+                file.write(text)
+            os.chmod(temporary, stat.S_IMODE(mode))   # as the file it replaces, or a new one
+            os.replace(temporary, target)
+        except BaseException:
+            os.unlink(temporary)
+            raise
     except OSError as error:
         return CasplanError(f"cannot write the plan: {error.strerror or error}", path)
     return None
@@ -152,6 +199,8 @@ def _as_json(result, text, loaded: float, total: float) -> dict:
     return {"status": result.status, "message": result.message, "steps": result.steps,
             "plan": steps, "text": text, "flows": result.flows, "contributions": result.parts,
             "refinements": result.refinements, "left_out_statements": result.left_out,
+            "metric": None if result.metric is None else float(result.metric),
+            "objective": result.objective or None, "optimality": result.optimality or None,
             "progress": [{"steps": p.steps, "outcome": p.outcome, "ground": p.ground_time,
                           "solve": p.solve_time, **p.stats} for p in result.progress],
             "times": {"parse+ground": loaded, **result.times, "total": total}}

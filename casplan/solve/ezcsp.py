@@ -59,6 +59,7 @@ class GenerateAndTest(IncrementalSolver):
         self.setup_time = time.perf_counter() - started
         self.horizon = -1
         self.asked = None
+        self.standing = {}
 
     def ground(self, parts) -> None:
         """Ground, and keep the constraints of this grounding step (clingo lists
@@ -66,9 +67,9 @@ class GenerateAndTest(IncrementalSolver):
         super().ground(parts)
         self.constraints.extend(Constraint(a) for a in self.control.theory_atoms)
 
-    def refine(self, text: str, parts) -> None:
-        self.control.add("base", [], text)
-        self.extend(self.asked, parts)
+    def optimise(self, objective) -> None:
+        """Nothing: the generate-and-test loop takes any solution of a system
+        (clingo-lpx's objective is not there); only the bound applies."""
 
     def solve(self, timeout: float | None = None):
         started = time.perf_counter()

@@ -59,6 +59,8 @@ class IncrementalSolver:
         self.horizon = -1            # the last step grounded
         self.asked: int | None = None  # the horizon whose goal check is on
         self.encoding = encoding
+        # parts of step t added after the encoding, grounded at every step: role -> name
+        self.standing: dict[str, str] = {}
 
     def extend(self, horizon: int, parts: list[tuple[str, list[int]]] = (),
                deadline: float | None = None) -> float:
@@ -71,7 +73,8 @@ class IncrementalSolver:
                 return time.perf_counter() - started
             t = self.horizon = self.horizon + 1
             self.ground([("step", [t]), *((part, [t]) for part in self.encoding.step_parts),
-                         ("state", [t + 1]), ("check", [t])])
+                         ("state", [t + 1]), ("check", [t]),
+                         *((part, [t]) for part in self.standing.values())])
         if parts:
             self.ground(parts)
         if self.asked is not None and self.asked != horizon:
@@ -91,6 +94,32 @@ class IncrementalSolver:
         """Add program text and ground its parts at the current horizon."""
         self.control.add("base", [], text)
         self.extend(self.asked, parts)
+
+    def stand(self, role: str, name: str, text: str, guard: str | None = None) -> None:
+        """Add the part ``name`` of step t (``text``, with its ``#program``
+        line) from now on, at the steps grounded so far and at every later one,
+        in place of the previous part of the same ``role``: the metric bound of
+        ``plan --optimise`` only tightens, and the part it replaces stays
+        grounded at the earlier steps, implied by the new one. A ``guard`` (an
+        external atom of the text) is made true; ``withdraw`` makes it false."""
+        self.control.add("base", [], text)
+        self.standing[role] = name
+        self.ground([(name, [t]) for t in range(self.horizon + 1)])
+        if guard is not None:
+            self.control.assign_external(clingo.parse_term(guard), True)
+        self.theory.prepare(self.control)
+
+    def withdraw(self, role: str, guard: str) -> None:
+        """Give up the part of ``role`` for good: its guard becomes false."""
+        del self.standing[role]
+        self.control.release_external(clingo.parse_term(guard))
+
+    def optimise(self, objective) -> None:
+        """Let clingo-lpx give each answer set the best values for ``objective``
+        (casplan/encode/objective.py), from now on."""
+        self.control.add("base", [], objective.directive())
+        self.ground([("base", [])])
+        self.stand("objective", "metric_value", objective.tracking("metric_value"))
 
     def solve(self, timeout: float | None = None) -> tuple[str, Answer | None, float]:
         """Search for one answer set: ('sat', answer) or ('unsat' | 'timeout', None)."""

@@ -1,0 +1,6 @@
+(define (problem commute-least-fuel)
+  (:domain commute)
+  (:objects ann - person)
+  (:init (at-home ann) (= (fuel-used) 0))
+  (:goal (at-office ann))
+  (:metric minimize (fuel-used)))

@@ -1,0 +1,6 @@
+(define (problem commute-most-time-left)
+  (:domain commute)
+  (:objects ann - person)
+  (:init (at-home ann) (fit ann) (= (fuel-used) 0))
+  (:goal (at-office ann))
+  (:metric maximize (- 48 (total-time))))

@@ -1,0 +1,6 @@
+(define (problem commute-quickest)
+  (:domain commute)
+  (:objects ann - person)
+  (:init (at-home ann) (fit ann) (= (fuel-used) 0))
+  (:goal (at-office ann))
+  (:metric minimize (total-time)))
