@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -11,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+from casplan.cli import main
 from casplan.planner import PlannerOptions, plan
 from casplan.task import load_task
 from casplan.validate import read_plan, validate
@@ -107,3 +109,16 @@ def test_killing_an_optimising_run_leaves_no_file_or_a_valid_plan(tmp_path):
             assert validate(task, read_plan(text, task), 0.01).valid, text
             seen.add(text)
     assert seen                                  # some kill came after a plan was written
+
+
+def test_bench_reports_the_first_and_the_optimised_metric(tmp_path):
+    folder = tmp_path / "commute"
+    folder.mkdir()
+    shutil.copy(DOMAIN, folder / "domain.pddl")
+    shutil.copy(DATA / "quickest.pddl", folder / "p01.pddl")
+    out = tmp_path / "out"
+    assert main(["bench", str(folder), "--optimise", "--steps", "6", "--time-limit", "60",
+                 "--jobs", "1", "--out", str(out), "--brief"]) == 0
+    report = (out / "report.md").read_text()
+    assert "| commute | p01 | 30 | 7.01 | 76.6 % | yes |" in report
+    assert "--optimise --time-limit 54" in report      # casplan's own limit, under the session's

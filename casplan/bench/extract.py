@@ -62,6 +62,8 @@ class Extracted:
     said_no_plan: bool                 # the planner said it found none
     horizon: int | None = None         # from casplan's --json output, when given
     message: str = ""                  # ... and its word on the outcome
+    first_metric: float | None = None  # ... with --optimise: its first plan's metric
+    optimality: str = ""               # ... and what it proved about its last plan
 
     def text(self) -> str:
         return "".join(step.line() + "\n" for step in self.steps or ())
@@ -82,8 +84,12 @@ def extract(output: str, vocabulary: Vocabulary) -> Extracted:
     text = next((data[key] for key in ("text", "plan") if isinstance(data.get(key), str)), None)
     horizon = (data.get("stats") or {}).get("horizon", data.get("steps"))
     steps = None if text is None else _text_plan(text, vocabulary).steps or ()
+    improvements = data.get("improvements") or [{}]
+    first = improvements[0].get("metric") if isinstance(improvements[0], dict) else None
     return Extracted(steps, False, horizon if isinstance(horizon, int) else None,
-                     str(data.get("message") or ""))
+                     str(data.get("message") or ""),
+                     first if isinstance(first, (int, float)) else None,
+                     str(data.get("optimality") or ""))
 
 
 def _json_object(output: str) -> dict | None:

@@ -58,6 +58,8 @@ def render(session: Session, plots: list[tuple[str, str]], *, level: int = 1, br
         for family, problems in session.families().items():
             parts += _family_table(session, family, problems, h + "##")
         parts += _ratio_table(session, h + "#")
+    if settings.optimise:
+        parts += [f"{h}# Plan quality (--optimise)", ""] + _quality_table(session) + [""]
     parts += [f"{h}# Coverage", ""] + _coverage_table(session) + [""]
     if plots:
         parts += [f"{h}# Plots", ""] + [f"![{title}]({link(name)})" for title, name in plots] + [""]
@@ -112,6 +114,30 @@ def _header(session: Session) -> str:
     return (f"Run on {session.started:%Y-%m-%d %H:%M} UTC, {minutes} min {seconds} s, {s.jobs} run(s) at a "
             f"time, on {machine()}; casplan commit {_commit()}.\n"
             f"Planners: {planners}." + (f"\nLimits: {'; '.join(extra)}." if extra else ""))
+
+
+def _quality_table(session: Session) -> list[str]:
+    """casplan's first and last plan per problem, by the metric its validator computed
+    for the last (and casplan for the first), and what casplan proved."""
+    rows = ["| family | problem | first plan | optimised plan | improvement | proved |",
+            "|---|---|---|---|---|---|"]
+    for run in session.runs:
+        if run.planner != "casplan":
+            continue
+        if not run.validated or run.metric is None:
+            rows.append(f"| {run.family} | {run.instance} | {CELL.get(run.status, run.verdict)} | | | |")
+            continue
+        first = run.first_metric
+        gain = ("" if first is None or first == 0
+                else f"{100 * abs(first - run.metric) / abs(first):.1f} %")
+        proved = "yes" if run.optimality.startswith("optimal") else "no"
+        rows.append(f"| {run.family} | {run.instance} | {_number(first)} | {_number(run.metric)} "
+                    f"| {gain} | {proved} |")
+    return rows
+
+
+def _number(value: float | None) -> str:
+    return "" if value is None else f"{value:.6g}"
 
 
 def _peers(session: Session) -> list[str]:

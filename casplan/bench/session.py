@@ -51,12 +51,17 @@ class Planner:
                             .replace("{problem}", shlex.quote(str(instance.problem.resolve()))))
 
 
-def casplan_planner(casplan_command: str, mode: str, steps: int | None) -> Planner:
+def casplan_planner(casplan_command: str, mode: str, steps: int | None,
+                    optimise_within: float | None = None) -> Planner:
     """``casplan plan`` in the session's mode; with ``--json`` when that casplan has it,
-    for the horizon it reached."""
+    for the horizon it reached; with ``--optimise`` and a time limit of its own of
+    ``optimise_within`` seconds when given (it then ends with its best plan,
+    before the session's limit would kill it)."""
     if mode == "fixed" and steps is None:
         raise CasplanError("--mode fixed needs --steps K (the horizon of every run)")
     args = f" --steps {steps}" if mode == "fixed" else f" --max-steps {steps}" if steps else ""
+    if optimise_within is not None:
+        args += f" --optimise --time-limit {optimise_within:g}"
     try:
         help_text = subprocess.run(f"{casplan_command} plan --help", shell=True, capture_output=True,
                                    text=True, env=own_environment(), timeout=60).stdout
@@ -103,6 +108,7 @@ class Settings:
     logs: Path
     give_up: int = 0               # after this many timeouts in a folder, skip its later problems
     budget: float | None = None    # seconds for the whole session; later runs are skipped
+    optimise: bool = False         # casplan runs with --optimise
 
 
 @dataclass(frozen=True)
@@ -122,6 +128,8 @@ class Run:
     metric: float | None = None
     exit_code: int | None = None
     reason: str = ""               # why it is not a validated plan, in one line
+    first_metric: float | None = None   # with --optimise: the metric of casplan's first plan
+    optimality: str = ""           # with --optimise: what casplan proved about its last plan
 
     @property
     def validated(self) -> bool:
@@ -249,7 +257,8 @@ class _Runner:
         if horizon is None and planner.is_casplan and settings.mode == "fixed":
             horizon = settings.steps
         return Run(**common, verdict=verdict, horizon=horizon, plan_length=len(plan.steps),
-                   makespan=float(plan.makespan()), metric=metric, reason=reason)
+                   makespan=float(plan.makespan()), metric=metric, reason=reason,
+                   first_metric=found.first_metric, optimality=found.optimality)
 
     def _vocabulary(self, domain: Path) -> Vocabulary:
         with self.lock:

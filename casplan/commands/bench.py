@@ -48,6 +48,10 @@ def configure(parser) -> None:
                              "(default 0: never)")
     parser.add_argument("--budget", type=float, metavar="S",
                         help="wall seconds for the whole session; runs not started by then are skipped")
+    parser.add_argument("--optimise", "--optimize", action="store_true",
+                        help="run casplan with --optimise (its own time limit a little under "
+                             "--time-limit, so that it ends with its best plan) and report the "
+                             "metric of its first and of its last plan")
     parser.add_argument("--brief", action="store_true",
                         help="report coverage and the cactus plot only, no table or plot per family "
                              "(for sweeps over many folders)")
@@ -62,7 +66,8 @@ def run(args) -> int:
                                  run_session)
     if args.time_limit <= 0 or args.jobs < 1 or (args.steps is not None and args.steps < 0):
         raise CasplanError("--time-limit must be positive, --jobs at least 1, --steps not negative")
-    planners = [casplan_planner(args.casplan_command or DEFAULT_CASPLAN, args.mode, args.steps)]
+    within = optimise_within(args.time_limit) if args.optimise else None
+    planners = [casplan_planner(args.casplan_command or DEFAULT_CASPLAN, args.mode, args.steps, within)]
     planners += [peer_planner(spec) for spec in args.peer]
     if len({p.name for p in planners}) != len(planners):
         raise CasplanError("two planners have the same name")
@@ -71,7 +76,7 @@ def run(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     settings = Settings(mode=args.mode, steps=args.steps, time_limit=args.time_limit, jobs=args.jobs,
                         tolerance=args.tolerance, logs=Path(args.logs) if args.logs else out / "logs",
-                        give_up=args.give_up, budget=args.budget)
+                        give_up=args.give_up, budget=args.budget, optimise=args.optimise)
     # a `kill` (SIGTERM) would end this process at once and leave the run in
     # progress going on without its time limit: it stops the runs first, as Ctrl-C does
     signal.signal(signal.SIGTERM, _terminated)
@@ -88,6 +93,12 @@ def run(args) -> int:
           + (f"; updated {args.results}" if args.results else ""), file=sys.stderr)
     rejected = [r for r in session.runs if r.planner == "casplan" and r.verdict == "invalid"]
     return 1 if rejected else 0
+
+
+def optimise_within(limit: float) -> float:
+    """casplan's own time limit when optimising under the session's ``limit``:
+    room to print, validate and exit before the session would kill it."""
+    return max(limit * 0.5, limit - max(2.0, limit * 0.1))
 
 
 def _terminated(signum, frame) -> None:

@@ -69,12 +69,15 @@ def run(args) -> int:
         if args.stats:
             print("casplan:   " + ", ".join(f"{k} {v}" for k, v in p.stats.items()), file=sys.stderr)
 
+    improvements = []
+
     def improved(found) -> None:
         """Anytime output: each better plan on stderr, and in the -o file at once."""
         happenings = sum(1 if s.duration is None else 2 for s in found.plan.steps)
+        elapsed = time.perf_counter() - started
+        improvements.append({"time": elapsed, "metric": float(found.metric), "happenings": happenings})
         print(f"casplan: plan with metric {format_number(found.metric)} ({found.objective}), "
-              f"{happenings} happenings, after {time.perf_counter() - started:.2f} s",
-              file=sys.stderr)
+              f"{happenings} happenings, after {elapsed:.2f} s", file=sys.stderr)
         if args.output:
             failure = _write(args.output, printed(task, found.plan, args.tolerance))
             if failure:
@@ -98,7 +101,7 @@ def run(args) -> int:
         and not args.optimise else None
     if args.json:
         import json
-        print(json.dumps(_as_json(result, text, loaded, total), indent=2))
+        print(json.dumps(_as_json(result, text, loaded, total, improvements), indent=2))
     elif text is not None:
         sys.stdout.write(text)
     else:
@@ -190,7 +193,7 @@ def _steps(plan) -> list[tuple]:
     return [(s.time, s.name, s.duration) for s in plan.steps]
 
 
-def _as_json(result, text, loaded: float, total: float) -> dict:
+def _as_json(result, text, loaded: float, total: float, improvements: list[dict]) -> dict:
     steps = None
     if result.plan is not None:
         steps = [{"time": float(s.time), "action": s.name,
@@ -201,6 +204,7 @@ def _as_json(result, text, loaded: float, total: float) -> dict:
             "refinements": result.refinements, "left_out_statements": result.left_out,
             "metric": None if result.metric is None else float(result.metric),
             "objective": result.objective or None, "optimality": result.optimality or None,
+            "improvements": improvements,
             "progress": [{"steps": p.steps, "outcome": p.outcome, "ground": p.ground_time,
                           "solve": p.solve_time, **p.stats} for p in result.progress],
             "times": {"parse+ground": loaded, **result.times, "total": total}}
