@@ -42,11 +42,12 @@ class PlannerOptions:
     symmetry: bool = True
     statistics: bool = True          # solver statistics per horizon (about 0.5 ms each)
     optimise: bool = False           # go on for plans with a better metric (total-time if none)
+    threads: int = 1                 # clingo's solver threads (a portfolio of configurations)
 
     def __post_init__(self) -> None:
         """ValueError for options that plan nothing (the command line refuses them
         while reading its arguments)."""
-        for name in ("steps", "max_steps", "step"):
+        for name in ("steps", "max_steps", "step", "threads"):
             value = getattr(self, name)
             if value is not None and (not isinstance(value, int) or value < 1):
                 raise ValueError(f"PlannerOptions.{name} must be a whole number of at least 1, got {value!r}")
@@ -324,8 +325,10 @@ def _solver(encoding: Encoding, options: PlannerOptions):
         from .solve.ezcsp import GenerateAndTest
         return GenerateAndTest(encoding)
     from .solve.lpx import IncrementalSolver
-    domain = "#heuristic" in encoding.base      # base.lp's heur and eager sections
-    return IncrementalSolver(encoding, ["--heuristic=Domain"] if domain else [])
+    arguments = ["--heuristic=Domain"] if "#heuristic" in encoding.base else []  # heur, eager
+    if options.threads > 1:
+        arguments.append(f"--parallel-mode={options.threads}")
+    return IncrementalSolver(encoding, arguments)
 
 
 def extract(encoding: Encoding, answer) -> Plan:

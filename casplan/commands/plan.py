@@ -45,6 +45,9 @@ def configure(parser) -> None:
                              "least the tolerance; total-time where the problem has no metric) "
                              "until none is left within the bound or the time limit; each one "
                              "found is reported on stderr and written to -o at once")
+    parser.add_argument("--threads", type=positive_int, default=1, metavar="N",
+                        help="clingo's solver threads, each with its own search configuration "
+                             "(default 1)")
     parser.add_argument("--stats", action="store_true", help="sizes and times of every stage on stderr")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
 
@@ -61,7 +64,7 @@ def run(args) -> int:
                              steps=args.steps, max_steps=args.max_steps, step=args.step,
                              time_limit=args.time_limit, tolerance=args.tolerance,
                              symmetry=not args.no_symmetry, statistics=args.stats or args.json,
-                             optimise=args.optimise)
+                             optimise=args.optimise, threads=args.threads)
 
     def progress(p) -> None:
         print(f"casplan: {p.steps} steps: ground {p.ground_time:.3f} s, solve "

@@ -128,9 +128,9 @@ class IncrementalSolver:
 
         def on_model(model: clingo.Model) -> bool:
             self.theory.on_model(model)
-            values = {str(k): Fraction(v.string) for k, v in self.theory.assignment(model.thread_id)}
-            if self.nonlinear is not None and self.nonlinear.values is not None:
-                values = self.nonlinear.values
+            solved = self.nonlinear and self.nonlinear.solution(model.thread_id)
+            values = solved or {str(k): Fraction(v.string)
+                                for k, v in self.theory.assignment(model.thread_id)}
             found.append(Answer(model.symbols(shown=True), values))
             return False
 

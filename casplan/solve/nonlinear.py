@@ -58,7 +58,8 @@ class NonlinearTheory:
         # inflow / inflow_at atoms: literal, symbol, whether their context is exact
         self.flow_atoms: list[tuple[int, clingo.Symbol, bool]] = []
         self.cache: dict = {}
-        self.values: dict[str, Fraction] | None = None  # the solution of the last accepted check
+        # per solver thread: the solution of its last accepted check, or None
+        self.solutions: dict[int, dict[str, Fraction] | None] = {}
         self.deadline: float | None = None      # perf_counter time at which to give up
         self.stats = {"checks": 0, "nogoods": 0, "temporary nogoods": 0, "z3 calls": 0,
                       "unknown": 0, "numeric failures": 0, "time": 0.0}
@@ -92,8 +93,9 @@ class NonlinearTheory:
     def check(self, control: clingo.PropagateControl) -> None:
         true = control.assignment.is_true
         flows = [f for f in self.flow_atoms if true(f[0])]
+        thread = control.thread_id
         if not flows:
-            self.values = None
+            self.solutions[thread] = None
             return
         started = time.perf_counter()
         self.stats["checks"] += 1
@@ -115,11 +117,10 @@ class NonlinearTheory:
             if not exact:
                 approximate |= 1 << len(reasons)
             reasons.append([lit])
-        conflict, proven = self._solve(system.reduce(), bool(approximate))
+        conflict, proven, self.solutions[thread] = self._solve(system.reduce(), bool(approximate))
         self.stats["time"] += time.perf_counter() - started
         if conflict is None:
             return
-        self.values = None
         self.stats["nogoods"] += 1
         nogood = sorted({-lit for i in range(conflict.bit_length()) if conflict >> i & 1
                          for lit in reasons[i]})
@@ -132,16 +133,21 @@ class NonlinearTheory:
 
     # ------------------------------------------------------------ solving
 
-    def _solve(self, residual: Residual, approximate: bool) -> tuple[int | None, bool]:
-        """Solve a reduced system: (None, True) with ``self.values`` set, or the
-        reasons of a conflict and whether it was proven."""
+    def solution(self, thread: int) -> dict[str, Fraction] | None:
+        """The values of the answer set that solver thread ``thread`` found, where
+        the polynomials decided them (None: clingo-lpx's values stand)."""
+        return self.solutions.get(thread)
+
+    def _solve(self, residual: Residual, approximate: bool) \
+            -> tuple[int | None, bool, dict[str, Fraction] | None]:
+        """Solve a reduced system: (None, True, values), or the reasons of a
+        conflict, whether it was proven, and None."""
         if residual.conflict is not None:
-            return residual.conflict, True
+            return residual.conflict, True, None
         if residual.linear:
             free = _solve_linear(residual.constraints)
             if free is not None:
-                self.values = residual.values(free)
-                return None, True
+                return None, True, residual.values(free)
         # a numerical solution is enough: the plan is validated anyway, and it
         # spares loading Z3 where the search never needs a proof from it
         from .numeric import solve as numeric
@@ -154,14 +160,13 @@ class NonlinearTheory:
         margin = self.approximation.margin if approximate else 1e-3
         found = numeric(residual.constraints, start, margin)
         if found is not None:
-            self.values = residual.values(found)
-            return None, True
+            return None, True, residual.values(found)
         if approximate:
             # Z3 rarely decides these within a second, and nlsat can then run on
             # for long after its timeout; what it would prove holds only at this
             # resolution anyway: a failure skips the assignment for this search
             self.stats["numeric failures"] += 1
-            return all_reasons(residual.constraints), False
+            return all_reasons(residual.constraints), False, None
         self.stats["z3 calls"] += 1
         from .z3check import solve
         timeout = CHECK_TIMEOUT_MS
@@ -172,11 +177,10 @@ class NonlinearTheory:
             # Z3's models lie on the bounds (a fuel level of exactly 0 at the
             # bottom of its curve), which the validator's floats can tip over;
             # from there the numerical method finds one inside by its margin
-            self.values = residual.values(numeric(residual.constraints, found, margin) or found)
-            return None, True
+            return None, True, residual.values(numeric(residual.constraints, found, margin) or found)
         if outcome == "unknown":                 # give up on this assignment
             self.stats["unknown"] += 1
-        return found, outcome == "unsat"
+        return found, outcome == "unsat", None
 
     # ------------------------------------------------------------ constraints
 
