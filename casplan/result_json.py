@@ -38,9 +38,10 @@ def _steps(found, written) -> list[dict]:
 
 
 def plan_result(result, task, text: str | None, files: dict[str, str], semantics: str,
-                times: dict[str, float]) -> dict:
+                times: dict[str, float], improvements: list[dict] = ()) -> dict:
     """The JSON object of ``result`` (a planner Result for ``task``), whose plan was
-    printed as ``text``; ``files`` are the files read, by role."""
+    printed as ``text``; ``files`` are the files read, by role; ``improvements``
+    the better plans --optimise found on the way."""
     from . import __version__
     from .validate import read_plan
     plan = makespan = metric = None
@@ -50,9 +51,7 @@ def plan_result(result, task, text: str | None, files: dict[str, str], semantics
         makespan = {"decimal": decimal(written.makespan()),
                     "exact": str(Fraction(result.plan.makespan()))}
     if task.metric is not None:
-        value = None
-        if result.report is not None and result.report.valid and text is not None:
-            value = float(result.report.metric)
+        value = None if text is None or result.metric is None else float(result.metric)
         metric = {"direction": task.metric.direction, "expression": str(task.metric.expr),
                   "value": value}
     return {
@@ -62,6 +61,8 @@ def plan_result(result, task, text: str | None, files: dict[str, str], semantics
         "files": files,
         "status": result.status, "message": result.message, "horizon": result.steps,
         "plan": plan, "text": text, "makespan": makespan, "metric": metric,
+        "objective": result.objective or None, "optimality": result.optimality or None,
+        "improvements": list(improvements),
         "flows": result.flows, "contributions": result.parts,
         "refinements": result.refinements, "left_out_statements": result.left_out,
         "progress": [{"steps": p.steps, "outcome": p.outcome, "ground": p.ground_time,

@@ -11,6 +11,7 @@ import sys
 import time
 
 from ..errors import CasplanError
+from ..task.expr import format_number
 from . import check_output, positive_int, positive_number
 
 HELP = "find a validated plan for DOMAIN and PROBLEM"
@@ -24,7 +25,7 @@ def configure(parser) -> None:
                              "a planner)")
     parser.add_argument("-o", "--output", metavar="PLAN", help="also write the plan to this file")
     parser.add_argument("-q", "--quiet", action="store_true",
-                        help="no progress lines on stderr (errors and warnings still go there)")
+                        help="no progress or metric lines on stderr (errors and warnings still go there)")
     parser.add_argument("--plot", metavar="FILE",
                         help="also draw the plan to FILE (.png or .svg; needs casplan[plot])")
     bound = parser.add_mutually_exclusive_group()
@@ -47,6 +48,14 @@ def configure(parser) -> None:
                              "are at least T apart (default 0.01)")
     parser.add_argument("--no-symmetry", action="store_true",
                         help="do not order interchangeable objects")
+    parser.add_argument("--optimise", "--optimize", action="store_true",
+                        help="after the first plan, search for plans with a better metric (by at "
+                             "least the tolerance; total-time where the problem has no metric) "
+                             "until none is left within the bound or the time limit; each one "
+                             "found is reported on stderr and written to -o at once")
+    parser.add_argument("--threads", type=positive_int, default=1, metavar="N",
+                        help="clingo's solver threads, each with its own search configuration "
+                             "(default 1)")
     parser.add_argument("--stats", action="store_true", help="sizes and times of every stage on stderr")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
 
@@ -70,7 +79,8 @@ def run(args) -> int:
     options = PlannerOptions(variant=args.encoding or DEFAULT_VARIANT, solver=args.solver,
                              steps=args.steps, max_steps=args.max_steps, step=args.step,
                              time_limit=args.time_limit, tolerance=args.tolerance,
-                             symmetry=not args.no_symmetry, statistics=args.stats or args.json)
+                             symmetry=not args.no_symmetry, statistics=args.stats or args.json,
+                             optimise=args.optimise, threads=args.threads)
 
     def progress(p) -> None:
         if args.quiet:
@@ -80,17 +90,36 @@ def run(args) -> int:
         if args.stats:
             print("casplan:   " + ", ".join(f"{k} {v}" for k, v in p.stats.items()), file=sys.stderr)
 
-    result = plan(task, options, progress)
+    improvements = []
+
+    def improved(found) -> None:
+        """Anytime output: each better plan on stderr, and in the -o file at once."""
+        happenings = sum(1 if s.duration is None else 2 for s in found.plan.steps)
+        elapsed = time.perf_counter() - started
+        improvements.append({"time": elapsed, "metric": float(found.metric), "happenings": happenings})
+        if not args.quiet:
+            print(f"casplan: plan with metric {format_number(found.metric)} ({found.objective}), "
+                  f"{happenings} happenings, after {elapsed:.2f} s", file=sys.stderr)
+        if args.output:
+            failure = _write(args.output, printed(task, found.plan, args.tolerance))
+            if failure:
+                raise failure
+
+    result = plan(task, options, progress, improved if args.optimise else None)
     text = None
     if result.plan is not None:
         text = printed(task, result.plan, args.tolerance)
+        if result.metric is not None and not args.quiet:
+            print(f"casplan: metric {format_number(result.metric)} ({result.objective})"
+                  + (f": {result.optimality}" if result.optimality else ""), file=sys.stderr)
     times = {"parse+ground": loaded, **result.times, "total": time.perf_counter() - started}
     if args.stats:
         print("casplan: times " + ", ".join(f"{k} {v:.4f} s" for k, v in times.items()),
               file=sys.stderr)
         for line in _flow_report(result):
             print("casplan: " + line, file=sys.stderr)
-    failure = _write(args.output, text) if args.output and text is not None else None
+    failure = _write(args.output, text) if args.output and text is not None \
+        and not args.optimise else None
     if args.json:
         import json
         from ..result_json import plan_result
@@ -99,7 +128,7 @@ def run(args) -> int:
                                      # the one place the semantics is read: --semantics
                                      # where the command has it, VAL's otherwise
                                      semantics=getattr(args, "semantics", "val"),
-                                     times=times), indent=2))
+                                     times=times, improvements=improvements), indent=2))
     elif text is not None:
         sys.stdout.write(text)
     else:
@@ -116,11 +145,36 @@ def run(args) -> int:
 def _write(path: str, text: str):
     """Write the plan to ``path`` before stdout (whose reader may be gone); a
     failure (the disk full, the directory gone since the check) is returned, to
-    be raised once the plan is on stdout, so that the plan is not lost."""
+    be raised once the plan is on stdout, so that the plan is not lost. A
+    regular file (or a new one) is written through a file beside it that then
+    replaces it whole, so that it never holds half a plan, even when the process
+    is killed; anything else (a device, a pipe) is written as it is."""
+    import os
+    import stat
+    import tempfile
     from ..errors import CasplanError
+    target = os.path.realpath(path)     # a symbolic link stays one
     try:
-        with open(path, "w", encoding="utf-8") as file:
-            file.write(text)
+        try:
+            mode = os.stat(target).st_mode
+        except FileNotFoundError:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = stat.S_IFREG | (0o666 & ~umask)
+        if not stat.S_ISREG(mode):
+            with open(target, "w", encoding="utf-8") as file:
+                file.write(text)
+            return None
+        handle, temporary = tempfile.mkstemp(prefix=".casplan-", suffix=".plan",
+                                             dir=os.path.dirname(target))
+        try:
+            with os.fdopen(handle, "w", encoding="utf-8") as file:
+                file.write(text)
+            os.chmod(temporary, stat.S_IMODE(mode))   # as the file it replaces, or a new one
+            os.replace(temporary, target)
+        except BaseException:
+            os.unlink(temporary)
+            raise
     except OSError as error:
         return CasplanError(f"cannot write the plan: {error.strerror or error}", path)
     return None
