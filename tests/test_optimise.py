@@ -65,6 +65,7 @@ def test_the_fixed_mode_horizon_is_optimised_too():
     assert result.metric == Fraction("7.01") and result.optimality == "optimal within 4 steps"
 
 
+@pytest.mark.shared
 def test_a_metric_that_improves_continuously_takes_few_searches():
     """car-linear p01: the car can always brake a little earlier; bounds that
     only ask for one tolerance better would need thousands of plans."""
@@ -89,6 +90,7 @@ def test_the_command_reports_each_plan_and_the_proof(tmp_path):
     assert out.read_text() == done.stdout and "(drive ann)" in done.stdout
 
 
+@pytest.mark.shared
 def test_killing_an_optimising_run_leaves_no_file_or_a_valid_plan(tmp_path):
     """The -o file is replaced whole at each improvement: at any moment it is
     absent or holds a complete plan that validates."""

@@ -9,6 +9,8 @@ from casplan.validate import read_plan, validate
 
 from .corpus import BENCHMARKS
 
+pytestmark = pytest.mark.shared
+
 
 @pytest.mark.parametrize("folder, problem", [
     ("generator-linear", "p03"),        # linear: clingo-lpx alone
