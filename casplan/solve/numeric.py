@@ -87,8 +87,11 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
                     return None
                 jacobian.append([(a - b) / h for a, b in zip(rj, r)])
             cost = sum(map(mul, r, r))
+            normal, gradient = _normal_equations(jacobian, r)
+            if not any(gradient):
+                break       # no direction lowers the cost: every step below would be 0
             while damping < 1e12:
-                step = _lm_step(jacobian, r, damping)
+                step = _lm_step(normal, gradient, damping)
                 trial = [a + b for a, b in zip(x, step)]
                 if project is not None:
                     trial = project(trial)
@@ -281,11 +284,19 @@ def _compile_residuals(definitions: list[tuple[int, str]], checks: list[tuple[st
     return namespace["residuals"]
 
 
-def _lm_step(jacobian: list[list[float]], r: list[float], damping: float) -> list[float]:
-    """Solve (J^T J + damping * diag) dx = -J^T r (J given by columns)."""
+def _normal_equations(jacobian: list[list[float]], r: list[float]) \
+        -> tuple[list[list[float]], list[float]]:
+    """J^T J and -J^T r (J given by columns), once for every damping tried."""
     n = len(jacobian)
-    a = [[sum(map(mul, jacobian[i], jacobian[j])) for j in range(n)] for i in range(n)]
-    b = [-sum(map(mul, jacobian[i], r)) for i in range(n)]
+    return ([[sum(map(mul, jacobian[i], jacobian[j])) for j in range(n)] for i in range(n)],
+            [-sum(map(mul, jacobian[i], r)) for i in range(n)])
+
+
+def _lm_step(normal: list[list[float]], gradient: list[float], damping: float) -> list[float]:
+    """Solve (J^T J + damping * diag) dx = -J^T r, from ``_normal_equations``."""
+    n = len(normal)
+    a = [row[:] for row in normal]
+    b = gradient[:]
     for i in range(n):
         a[i][i] += damping * max(a[i][i], 1e-12)
     for col in range(n):                       # Gaussian elimination, partial pivoting
