@@ -3,7 +3,7 @@ depend on how it plans (issue 12).
 
 Each task is planned in several ways: with and without symmetry breaking,
 with each encoding variant, with clingo-lpx and with the generate-and-test
-solver, all in cumulative mode, where each must reach its first plan at the
+solver, with clingo's parallel search, all in cumulative mode, where each must reach its first plan at the
 same horizon k (or none up to the bound); and in fixed mode, which takes plans
 of up to K steps: with K = k it must plan, with K = k - 1 (or the bound, where
 there is no plan) it must not. Every plan must pass casplan's validator as
@@ -34,7 +34,8 @@ TIME_LIMIT = 60       # per run; the tasks take well under a second ...
 EZCSP_TIME_LIMIT = 10
 REFERENCE = {"variant": DEFAULT_VARIANT, "solver": "lpx", "symmetry": True}
 # one change from the reference at a time (the default tier) ...
-ONE_CHANGE = [{"symmetry": False}, {"solver": "ezcsp"}, {"variant": "basic"}, {"variant": "heur"}]
+ONE_CHANGE = [{"symmetry": False}, {"solver": "ezcsp"}, {"variant": "basic"}, {"variant": "heur"},
+              {"threads": 2}]
 # ... or every combination (the slow tier)
 EVERY_WAY = [{"variant": v, "solver": s, "symmetry": y} for v in ("basic", "heur", "estim")
              for s in ("lpx", "ezcsp") for y in (True, False)]
@@ -373,12 +374,14 @@ def check_benchmark(folder: str, problem: str, bound: int, ways: list[dict]) -> 
     assert not found, "\n".join(found)
 
 
+@pytest.mark.shared
 @pytest.mark.parametrize("folder,problem,bound", FAST_BENCHMARKS)
 def test_answers_agree_on_benchmarks(folder, problem, bound):
     check_benchmark(folder, problem, bound, ONE_CHANGE)
 
 
 @pytest.mark.slow
+@pytest.mark.shared
 @pytest.mark.parametrize("folder,problem,bound", FAST_BENCHMARKS + MORE_BENCHMARKS)
 def test_answers_agree_on_benchmarks_every_way(folder, problem, bound):
     check_benchmark(folder, problem, bound, EVERY_WAY)
