@@ -8,7 +8,9 @@ inside a step, the step is expanded at that instant (new numeric variables for
 the fluents there, the condition as a constraint on them); where the plan
 relied on discretised flows, their sub-steps are made finer; otherwise the
 candidate is forbidden; and the horizon is solved again (casplan/encode/
-expansion.py). No plan at a horizon means the next one is tried.
+expansion.py). No plan at a horizon means the next one is tried. The semantics
+(casplan/semantics.py) is the encoding's and the validator's alike: under
+``exact`` the last step of a plan may be a wait, whose end is the plan's end.
 """
 from __future__ import annotations
 
@@ -21,6 +23,7 @@ from .encode.facts import VARIANTS, Encoding, Options, encode
 from .errors import UnsupportedError
 from .plan import Plan, PlanStep
 from .record import field, record
+from .semantics import SEMANTICS, semantics as semantics_named
 from .task.model import DurativeAction, Task
 
 MAX_EXPANSIONS = 20
@@ -38,6 +41,7 @@ class PlannerOptions:
     tolerance: float = 0.01          # VAL's -t, used to validate and to separate happenings
     symmetry: bool = True
     statistics: bool = True          # solver statistics per horizon (about 0.5 ms each)
+    semantics: str = "val"           # 'val' or 'exact' (casplan/semantics.py)
 
     def __post_init__(self) -> None:
         """ValueError for options that plan nothing (the command line refuses them
@@ -50,6 +54,8 @@ class PlannerOptions:
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and value > 0):
                 raise ValueError(f"PlannerOptions.{name} must be a positive number, got {value!r}")
+        if self.semantics not in SEMANTICS:
+            raise ValueError(f"PlannerOptions: unknown semantics {self.semantics!r}")
         if self.variant not in VARIANTS or self.solver not in ("lpx", "ezcsp"):
             raise ValueError(f"PlannerOptions: unknown variant {self.variant!r} or solver {self.solver!r}")
 
@@ -105,8 +111,11 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
     deadline = Deadline(options.time_limit)
     times: dict[str, float] = {}
     started = time.perf_counter()
+    semantics = semantics_named(options.semantics)
     encoding = encode(task, Options(variant=options.variant,
                                     separation=Fraction(str(options.tolerance)),
+                                    slack=semantics.slack,
+                                    end_by_waiting=semantics.end_by_waiting,
                                     symmetry=options.symmetry,
                                     idle_tail=options.steps is not None or options.step > 1))
     times["encode"] = time.perf_counter() - started
@@ -144,7 +153,7 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
                 break
             found = extract(encoding, answer)
             checked = time.perf_counter()
-            report = validate(task, found, options.tolerance)
+            report = validate(task, found, options.tolerance, semantics)
             times["validate"] = times.get("validate", 0.0) + time.perf_counter() - checked
             if report.valid:
                 note(Progress(steps, "plan", ground, solve_time, statistics()))
@@ -173,9 +182,11 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
     explaining = max(1.0, time.perf_counter() - deadline.began)
     if deadline.end is not None:
         explaining = min(explaining, deadline.left())
-    if task.processes and not deadline.passed() and solver.solve_ending_by_waiting(explaining):
+    if task.processes and not semantics.end_by_waiting and not deadline.passed() \
+            and solver.solve_ending_by_waiting(explaining):
         message += (f"; with {last} steps the goal is reached only by waiting after the last "
-                    "happening, and a PDDL+ plan ends at its last happening (as in VAL)")
+                    "happening, and a PDDL+ plan ends at its last happening (as in VAL; "
+                    "--semantics exact lets it end by waiting)")
     return result(None, "bound", last, message)
 
 
@@ -195,7 +206,8 @@ def extract(encoding: Encoding, answer) -> Plan:
     """The timed plan of an answer set: planned happenings at the end times of
     their steps; each copy of a durative action lasts from its start to its own
     end (``ends(D,S,T)``: the copy started at step S ends at step T; copies
-    that overlap end in any order)."""
+    that overlap end in any order). Where the plan may end by waiting, it ends
+    at the end of the last step, if that is after its last happening."""
     tend = {int(k[5:-1]): v for k, v in answer.values.items() if k.startswith("tend(")}
     steps = [PlanStep(tend[s], encoding.operators[str(h)].name) for h, s in answer.occurs()
              if str(h) in encoding.operators]
@@ -204,7 +216,10 @@ def extract(encoding: Encoding, answer) -> Plan:
             term, start, end = str(atom.arguments[0]), atom.arguments[1].number, atom.arguments[2].number
             op: DurativeAction = encoding.operators[term]
             steps.append(PlanStep(tend[start], op.name, tend[end] - tend[start]))
-    return Plan(tuple(sorted(steps, key=lambda p: (p.time, p.name))))
+    found = Plan(tuple(sorted(steps, key=lambda p: (p.time, p.name))))
+    if encoding.options.end_by_waiting and tend[max(tend)] > found.makespan():
+        return Plan(found.steps, tend[max(tend)])
+    return found
 
 
 def format_plan(plan: Plan) -> str:
@@ -215,5 +230,6 @@ def format_plan(plan: Plan) -> str:
             if (x * 10**d).denominator == 1:
                 return d
         return 9
-    d = max((digits(v) for s in plan.steps for v in (s.time, s.duration or Fraction(0))), default=3)
+    times = [v for s in plan.steps for v in (s.time, s.duration or Fraction(0))]
+    d = max((digits(v) for v in times + [plan.end or Fraction(0)]), default=3)
     return plan.format(d)

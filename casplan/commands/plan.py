@@ -37,6 +37,11 @@ def configure(parser) -> None:
     parser.add_argument("--tolerance", type=positive_number, default=0.01, metavar="T",
                         help="VAL's -t: the plan is validated with it and interfering happenings "
                              "are at least T apart (default 0.01)")
+    parser.add_argument("--semantics", choices=("val", "exact"), default="val",
+                        help="val: VAL's reading (comparisons within 1e-4, the plan ends at its "
+                             "last happening; default); exact: comparisons exact, the plan may "
+                             "end by waiting (its last line 'T: @PlanEND'), as ENHSP and Patty "
+                             "read their models")
     parser.add_argument("--no-symmetry", action="store_true",
                         help="do not order interchangeable objects")
     parser.add_argument("--stats", action="store_true", help="sizes and times of every stage on stderr")
@@ -54,7 +59,8 @@ def run(args) -> int:
     options = PlannerOptions(variant=args.encoding or DEFAULT_VARIANT, solver=args.solver,
                              steps=args.steps, max_steps=args.max_steps, step=args.step,
                              time_limit=args.time_limit, tolerance=args.tolerance,
-                             symmetry=not args.no_symmetry, statistics=args.stats or args.json)
+                             symmetry=not args.no_symmetry, statistics=args.stats or args.json,
+                             semantics=args.semantics)
 
     def progress(p) -> None:
         print(f"casplan: {p.steps} steps: ground {p.ground_time:.3f} s, solve "
@@ -65,7 +71,7 @@ def run(args) -> int:
     result = plan(task, options, progress)
     text = None
     if result.plan is not None:
-        text = printed(task, result.plan, args.tolerance)
+        text = printed(task, result.plan, args.tolerance, args.semantics)
     total = time.perf_counter() - started
     if args.stats:
         times = {"parse+ground": loaded, **result.times, "total": total}
@@ -125,16 +131,19 @@ def _flow_report(result) -> list[str]:
     return lines
 
 
-def printed(task, found, tolerance: float) -> str:
-    """The plan text, with enough digits that the text itself is valid
-    (``found`` is: the planner validated it; a text that reads back as
-    exactly ``found`` needs no second validation)."""
+def printed(task, found, tolerance: float, semantics: str = "val") -> str:
+    """The plan text, with enough digits that the text itself is valid under
+    ``semantics`` (``found`` is: the planner validated it; a text that reads
+    back as exactly ``found`` needs no second validation)."""
     from ..errors import CasplanError
     from ..planner import format_plan
+    from ..semantics import semantics as semantics_named
     from ..validate import read_plan, validate
+    reading = semantics_named(semantics)
     for text in (format_plan(found), found.format(12)):
-        written = read_plan(text, task)
-        if _steps(written) == _steps(found) or validate(task, written, tolerance).valid:
+        written = read_plan(text, task, semantics=reading)
+        if (_steps(written) == _steps(found) and written.end == found.end) \
+                or validate(task, written, tolerance, reading).valid:
             return text
     raise CasplanError("the plan found is valid, but not once its times are printed in decimal")
 

@@ -18,6 +18,10 @@ def configure(parser) -> None:
     parser.add_argument("-t", "--tolerance", type=positive_number, default=0.01,
                         help="VAL's -t: snaps closer than a tenth of it are one happening "
                              "(default 0.01)")
+    parser.add_argument("--semantics", choices=("val", "exact"), default="val",
+                        help="val: VAL's reading (comparisons within 1e-4, the plan ends at its "
+                             "last happening; default); exact: comparisons exact, the plan may "
+                             "end by waiting until its last line 'T: @PlanEND'")
     parser.add_argument("-v", "--verbose", action="store_true",
                         help="print the trace of happenings with the fluent values")
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
@@ -25,18 +29,20 @@ def configure(parser) -> None:
 
 def run(args) -> int:
     from ..errors import CasplanError
+    from ..semantics import semantics
     from ..task import load_task
     from ..validate import read_plan, validate
+    reading = semantics(args.semantics)
     try:
         task = load_task(args.domain, args.problem)
-        plan = read_plan(args.plan, task)
+        plan = read_plan(args.plan, task, semantics=reading)
     except CasplanError as error:
         if not args.json:
             raise
         print(json.dumps({"verdict": "error", "valid": False, "category": "input",
                           "message": error.message, "location": error.location}, indent=2))
         return 2
-    report = validate(task, plan, args.tolerance)
+    report = validate(task, plan, args.tolerance, reading)
     if args.json:
         data = report.to_dict()
         if not args.verbose:

@@ -42,9 +42,11 @@ holds(F,0) :- init(F).
 &sum{ tstart(0) } >= 0.
 pending(K,0) :- til(K,_,_).
 undefined(N,0) :- uninitialised(N).
-% Switched on only to explain a failure (casplan/planner.py): may the plan end
-% by waiting after its last happening? A PDDL+ plan may not (it ends at its last
-% happening, as in VAL), but some planners' plans do.
+% May the plan end by waiting after its last happening, its last step a wait
+% at whose end the goal holds? Under VAL's semantics a plan may not (it ends at
+% its last happening), and the planner switches this on only to explain a
+% failure (casplan/planner.py); under exact semantics (the reading of ENHSP's
+% and Patty's plans) it is a fact.
 #external end_by_waiting.
 
 

@@ -42,13 +42,16 @@ def base_program() -> str:
 class Options:
     """How to encode. ``separation``: least time between two steps with planned
     happenings (VAL's tolerance); ``slack``: the validator's comparison slack;
-    ``margin``: how far a strict requirement stays from its bound."""
+    ``margin``: how far a strict requirement stays from its bound;
+    ``end_by_waiting``: the plan may end by waiting after its last happening
+    (both as casplan/semantics.py has them)."""
     variant: str = "basic"
     separation: Fraction = Fraction(1, 100)
     slack: Fraction = Fraction(1, 10_000)
     margin: Fraction = Fraction(1, 100_000)
     symmetry: bool = True
     idle_tail: bool = False      # plans may end before the last step
+    end_by_waiting: bool = False
 
 
 @record
@@ -155,6 +158,8 @@ class _FactWriter:
         out.append(f"separation({rational(self.options.separation)}).")
         if self.options.idle_tail:
             out.append("idle_tail.")
+        if self.options.end_by_waiting:
+            out.append("end_by_waiting.")
         happenings: dict[str, tuple] = {}      # term -> (reads, effect) for interference
         mentions: dict[str, tuple[str, ...]] = {}
 

@@ -1,7 +1,8 @@
 """Evaluating ground conditions and expressions in a state, the way VAL does.
 
 Two VAL behaviours matter for agreeing with it: numeric comparisons hold within
-a fixed absolute slack of 1e-4 (``Comparison::evaluateAtPointError``), and
+a fixed absolute slack of 1e-4 (``Comparison::evaluateAtPointError``; under
+``--semantics exact``, ``exact_compare`` replaces it), and
 arithmetic is IEEE floating point, so a division by zero gives an infinity
 instead of stopping the validation. Reading a fluent the problem never
 initialised is an error (``Undefined``), as in VAL.
@@ -11,6 +12,7 @@ from __future__ import annotations
 import math
 from typing import Callable, Mapping
 
+from ..semantics import EXACT_TOLERANCE, VAL, Semantics
 from ..task.expr import (And, Atom, Compare, Condition, Expr, Fluent, Not, Op, Or,
                          apply_float, compare_values, evaluate)
 
@@ -55,6 +57,23 @@ def _ieee_value(expr: Expr, values, duration) -> float:
 def val_compare(c: Compare, left: float, right: float) -> bool:
     """A comparison at a point, within VAL's slack."""
     return compare_values(c.op, left, right, SLACK)
+
+
+def exact_compare(c: Compare, left: float, right: float) -> bool:
+    """A comparison at a point with no slack: values within the rounding of
+    floating point of each other are equal (so ``<`` and ``>`` are false there)."""
+    rounding = EXACT_TOLERANCE * max(1.0, abs(left), abs(right))
+    if not math.isfinite(rounding):
+        rounding = 0.0
+    op = c.op
+    if op in ("<", ">"):
+        return compare_values(op, left, right, -rounding)
+    return compare_values(op, left, right, rounding)
+
+
+def comparer(semantics: Semantics) -> Comparer:
+    """How ``semantics`` decides a comparison at a point."""
+    return val_compare if semantics.slack == VAL.slack else exact_compare
 
 
 def ieee_divide(a: float, b: float) -> float:

@@ -3,7 +3,10 @@
     ; a comment
     0.000: (generate gen) [1000.000]
     990:   (refuel gen tank1) [10]
+    1000:  @PlanEND
 
+The last line ``T: @PlanEND`` says that the plan ends at ``T`` by waiting
+after its last happening; only ``--semantics exact`` allows it.
 Times and durations are kept as the exact rationals of their decimal text.
 Unlike VAL, which silently drops a line it cannot read together with every line
 after it, any line that is not a plan step is an error here: a truncated plan
@@ -19,19 +22,23 @@ from fractions import Fraction
 from ..errors import CasplanError, warn
 from ..pddl.reader import read_source
 from ..plan import Plan, PlanStep
+from ..semantics import VAL, Semantics
 from ..task.model import DurativeAction, Task
 
 _NUMBER = r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
 _STEP = re.compile(
     rf"\s*(?P<time>{_NUMBER})\s*:\s*\(\s*(?P<body>[^()\[\];]*?)\s*\)"
     rf"\s*(?:\[\s*(?P<duration>{_NUMBER})\s*\])?\s*$")
+_END = re.compile(rf"\s*(?P<time>{_NUMBER})\s*:\s*(?P<mark>@PlanEND)\s*$", re.IGNORECASE)
 
 
-def read_plan(source: str | os.PathLike, task: Task, name: str | None = None) -> Plan:
+def read_plan(source: str | os.PathLike, task: Task, name: str | None = None,
+              semantics: Semantics = VAL) -> Plan:
     """The plan in ``source`` (a path, or the plan text itself when it is a str
     holding a newline or a parenthesis, or is blank). Every step must name an
-    action of ``task`` with the right arguments; CasplanError otherwise, with
-    the location ``plan:line:col``."""
+    action of ``task`` with the right arguments, and an end line ``T: @PlanEND``
+    comes last and only where ``semantics`` lets a plan end by waiting;
+    CasplanError otherwise, with the location ``plan:line:col``."""
     if isinstance(source, os.PathLike) or not _looks_like_text(source):
         path = os.fspath(source)
         text = read_source(path, "the plan")
@@ -42,11 +49,28 @@ def read_plan(source: str | os.PathLike, task: Task, name: str | None = None) ->
         text = source
         name = name or "plan"
     steps = []
+    end = None
     for number, line in enumerate(text.splitlines(), start=1):
         content = line.split(";", 1)[0]
-        if content.strip():
+        if not content.strip():
+            continue
+        if end is not None:
+            raise CasplanError("nothing may follow the end of the plan (@PlanEND)",
+                               f"{name}:{number}:{len(content) - len(content.lstrip()) + 1}")
+        marked = _END.fullmatch(content)
+        if marked is None:
             steps.append(_read_step(content, number, name, task))
-    return Plan(tuple(steps))
+            continue
+        if not semantics.end_by_waiting:
+            raise CasplanError(f"the plan states its end (@PlanEND), which --semantics "
+                               f"{semantics.name} does not allow: a plan ends at its last "
+                               "happening (use --semantics exact for plans that end by waiting)",
+                               f"{name}:{number}:{marked.start('mark') + 1}")
+        end = Fraction(marked["time"])
+        if math.isinf(float(end)):
+            raise CasplanError(f"the time {marked['time']} is too large",
+                               f"{name}:{number}:{marked.start('time') + 1}")
+    return Plan(tuple(steps), end)
 
 
 def _looks_like_text(source: str) -> bool:

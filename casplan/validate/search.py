@@ -4,7 +4,7 @@ Atoms are constant between time points, so a condition can only change where
 one of its comparisons crosses zero (``left - right = 0``). Like VAL, which
 intersects the intervals on which each comparison's polynomial is positive,
 comparisons that change along the flow are judged exactly here, without the
-1e-4 slack of point evaluations; comparisons that stay constant keep the slack.
+1e-4 slack of point evaluations; comparisons that stay constant keep the slack (the semantics' comparison).
 The crossings are polynomial roots when the flow is exact, else found by
 sampling and bisection. Between two consecutive crossings the truth of the
 condition is constant, so evaluating it once in the middle of each piece and
@@ -14,24 +14,30 @@ from __future__ import annotations
 
 from typing import Iterator
 
+from ..semantics import VAL, Semantics
 from ..task.expr import Compare, Condition, compare_values, comparisons_of, fluents_of
-from .conditions import Undefined, holds, holds_if_defined, val_compare, violated_part
+from .conditions import Undefined, comparer, holds, holds_if_defined, violated_part
 from .flow import Flow
 from .poly import Poly, bisect, real_roots
 
 AT_ROOT = 1e-9      # a root is where a changing comparison is met, up to rounding
 # VAL drops the roots that lie within 0.01 of the start of an interval
 # (``Polynomial::getRoots``: "remove small roots"), so a condition that changes
-# that early is judged by its value on the rest of the interval.
-IGNORED_ROOTS = 0.01
+# that early is judged by its value on the rest of the interval
+# (Semantics.ignored_roots); under exact semantics only a root at the start
+# itself, up to rounding, is left out.
+START = 1e-12
 STRICT = {"<": "<", "<=": "<", ">": ">", ">=": ">", "=": "=", "!=": "!="}
 
 
 class Along:
     """One condition along one flow over [0, horizon]."""
 
-    def __init__(self, cond: Condition, atoms, flow: Flow, horizon: float):
+    def __init__(self, cond: Condition, atoms, flow: Flow, horizon: float,
+                 semantics: Semantics = VAL):
         self.cond, self.atoms, self.flow, self.horizon = cond, atoms, flow, horizon
+        self.constant_compare = comparer(semantics)
+        self.ignored = max(semantics.ignored_roots, START)
         changing = set(flow.changing)
         self.changing = {c for c in comparisons_of(cond) if fluents_of(c.difference()) & changing}
         self.crossings = self._crossings()
@@ -47,7 +53,7 @@ class Along:
                 points.update(real_roots(curve, 0.0, self.horizon))
             else:
                 points.update(_sampled_roots(curve, self.flow.sample_times(), self.horizon))
-        return sorted(p for p in points if IGNORED_ROOTS < p < self.horizon)
+        return sorted(p for p in points if self.ignored < p < self.horizon)
 
     def pieces(self) -> Iterator[tuple[float, float]]:
         """Consecutive (start, end) pieces of [0, horizon] on which the truth is constant."""
@@ -55,11 +61,11 @@ class Along:
         return zip(bounds, bounds[1:])
 
     def compare(self, at_root: bool):
-        """How to decide a comparison: with VAL's slack if it is constant; else
+        """How to decide a comparison: as the semantics does if it is constant; else
         exactly, and strictly inside a piece (VAL tests ``f(midpoint) > 0``)."""
         def compare(c: Compare, left: float, right: float) -> bool:
             if c not in self.changing:
-                return val_compare(c, left, right)
+                return self.constant_compare(c, left, right)
             if at_root:
                 return compare_values(c.op, left, right, AT_ROOT)
             return compare_values(STRICT[c.op], left, right, 0.0)
@@ -84,11 +90,12 @@ def _sampled_roots(g, times: list[float], horizon: float) -> Iterator[float]:
             yield bisect(g, a, b)
 
 
-def first_true(cond: Condition, atoms, flow: Flow, horizon: float) -> float | None:
+def first_true(cond: Condition, atoms, flow: Flow, horizon: float,
+               semantics: Semantics = VAL) -> float | None:
     """The first instant in [0, horizon) from which an event's precondition holds
     (at that instant, or on an interval starting there). An event enabled just
     at the horizon fires after the happening there, as in VAL."""
-    along = Along(cond, atoms, flow, horizon)
+    along = Along(cond, atoms, flow, horizon, semantics)
     for a, b in along.pieces():
         if along.inside(a, b):
             return a
@@ -97,22 +104,23 @@ def first_true(cond: Condition, atoms, flow: Flow, horizon: float) -> float | No
     return None
 
 
-def first_interval(cond: Condition, atoms, flow: Flow, horizon: float, truth: bool) -> float | None:
+def first_interval(cond: Condition, atoms, flow: Flow, horizon: float, truth: bool,
+                   semantics: Semantics = VAL) -> float | None:
     """The start of the first interval (not an isolated point) on which a process
     precondition has the given truth value."""
-    along = Along(cond, atoms, flow, horizon)
+    along = Along(cond, atoms, flow, horizon, semantics)
     for a, b in along.pieces():
         if along.inside(a, b) == truth:
             return a
     return None
 
 
-def first_violation(cond: Condition, atoms, flow: Flow,
-                    horizon: float) -> tuple[float, float, Condition] | None:
+def first_violation(cond: Condition, atoms, flow: Flow, horizon: float,
+                    semantics: Semantics = VAL) -> tuple[float, float, Condition] | None:
     """The first instant of the open interval (0, horizon) from which an invariant
     is false, an instant where it is false and the part of it that is false
     there; ``Undefined`` if it reads an undefined fluent."""
-    along = Along(cond, atoms, flow, horizon)
+    along = Along(cond, atoms, flow, horizon, semantics)
     for a, b in along.pieces():
         for start, witness, at_root in ((a, 0.5 * (a + b), False), (b, b, True)):
             if witness >= horizon:

@@ -10,17 +10,22 @@ actions and the task's global invariants must hold throughout. At a happening,
 every member's condition is checked in the same state, the members must not
 interfere (``mutex``), and their effects are applied together; then events fire
 in cascade until none is enabled, an event never firing twice at one instant.
-The plan ends at its last happening, where the goal must hold.
+The plan ends at its last happening, where the goal must hold; under exact
+semantics a plan may state a later end (``T: @PlanEND``), up to which the world
+evolves further, and the goal is checked there, after the events at ``T``.
+Comparisons at points are decided as the semantics says (``comparer``).
 """
 from __future__ import annotations
 
 from fractions import Fraction
 
+from ..errors import CasplanError
 from ..plan import Plan
-from ..task.expr import (Compare, Condition, DurationVar, Fluent, Op, compare_values,
+from ..semantics import VAL, Semantics
+from ..task.expr import (Compare, Condition, DurationVar, Fluent, Op,
                          comparisons_of, fluents_of, make_and)
 from ..task.model import TOTAL_TIME, Effect, Task
-from .conditions import (SLACK, Undefined, holds, holds_if_defined, ieee_divide, value,
+from .conditions import (Undefined, comparer, holds, holds_if_defined, ieee_divide, value,
                          violated_part)
 from .flow import Flow, bind_duration
 from .happenings import Happening, Snap, happenings
@@ -31,11 +36,24 @@ from .search import first_interval, first_true, first_violation
 MAX_SWITCHES = 10_000      # events and process switches between two happenings
 
 
-def validate(task: Task, plan: Plan, tolerance: float = 0.01) -> Report:
-    """Check ``plan`` against ``task``; ``tolerance`` is VAL's ``-t``: snaps closer
-    than a tenth of it form one happening. CasplanError if a step names no action
-    of the task or a durative step has no duration."""
-    return Simulation(task).run(plan, happenings(task, plan, tolerance))
+def validate(task: Task, plan: Plan, tolerance: float = 0.01,
+             semantics: Semantics = VAL) -> Report:
+    """Check ``plan`` against ``task`` under ``semantics``; ``tolerance`` is VAL's
+    ``-t``: snaps closer than a tenth of it form one happening. CasplanError if a
+    step names no action of the task or a durative step has no duration, or if
+    the plan states an end (``@PlanEND``) that the semantics does not allow or
+    that comes before its last happening."""
+    points = happenings(task, plan, tolerance)
+    if plan.end is not None:
+        if not semantics.end_by_waiting:
+            raise CasplanError(f"the plan states its end (@PlanEND), which --semantics "
+                               f"{semantics.name} does not allow: its plans end at their "
+                               "last happening (--semantics exact allows it)")
+        last = max((p.time for p in points), default=Fraction(0))
+        if plan.end < last:
+            raise CasplanError(f"the plan ends (@PlanEND) at {format_time(plan.end)}, before "
+                               f"its last happening at {format_time(last)}")
+    return Simulation(task, semantics).run(plan, points)
 
 
 class Failure(Exception):
@@ -45,8 +63,10 @@ class Failure(Exception):
 
 
 class Simulation:
-    def __init__(self, task: Task):
+    def __init__(self, task: Task, semantics: Semantics = VAL):
         self.task = task
+        self.compare = comparer(semantics)
+        self.semantics = semantics
         self.atoms = set(task.init_true)
         self.values: dict[Fluent, float] = {f: float(v) for f, v in task.init_values.items()}
         self.time: Fraction | float = Fraction(0)   # exact at happenings
@@ -69,8 +89,14 @@ class Simulation:
                 self.apply(happening)
                 self.settle()
                 self.check_global_invariants()
-            if not holds(self.task.goal, self.atoms, self.values):
-                part = violated_part(self.task.goal, self.atoms, self.values)
+            if plan.end is not None:
+                self.advance(plan.end)
+                self.move_to(plan.end)
+                self.settle()
+                self.check_global_invariants()
+                self.record("plan end", ())
+            if not self.holds(self.task.goal):
+                part = self.violated(self.task.goal)
                 self.fail("goal-not-satisfied",
                           f"the goal is not satisfied at the end of the plan (time "
                           f"{format_time(self.time)}): {self.explain(part)} is false",
@@ -119,15 +145,15 @@ class Simulation:
 
     def check_snap(self, snap: Snap) -> None:
         duration = None if snap.duration is None else float(snap.duration)
-        if not holds(snap.precondition, self.atoms, self.values, duration):
-            part = violated_part(snap.precondition, self.atoms, self.values, duration)
+        if not self.holds(snap.precondition, duration):
+            part = self.violated(snap.precondition, duration)
             self.fail("precondition",
                       f"the condition {self.explain(part)} of {snap.name} is false at time "
                       f"{format_time(self.time)}", condition=part, source=snap.name)
         if snap.kind == "start":
             for constraint in snap.op.duration:
                 bound = value(constraint.value, self.values)
-                if not compare_values(constraint.op, duration, bound, SLACK):
+                if not self.compare(constraint, duration, bound):
                     self.fail("duration",
                               f"the duration {format_value(snap.duration)} of {snap.name} "
                               f"violates {constraint} = {format_value(bound)} at time "
@@ -172,7 +198,7 @@ class Simulation:
         """Fire the enabled events, in rounds, then start and stop processes."""
         events = self.task.events
         while True:
-            fired = [e for e in events if holds_if_defined(e.precondition, self.atoms, self.values)]
+            fired = [e for e in events if self.triggered(e.precondition)]
             if not fired:
                 break
             self.fire(fired)
@@ -189,7 +215,7 @@ class Simulation:
         self.fired.update(fired)
         self.record("events", tuple(f"({e.name})" for e in fired))
         for e in fired:
-            if holds_if_defined(e.precondition, self.atoms, self.values):
+            if self.triggered(e.precondition):
                 self.fail("event-twice", f"the event ({e.name}) does not falsify its "
                           f"precondition {e.precondition} at time {format_time(self.time)}, "
                           "so it would fire again at the same instant",
@@ -198,7 +224,7 @@ class Simulation:
     def update_processes(self) -> None:
         for p in self.task.processes:
             if p not in self.switched:
-                self.switch(p, holds_if_defined(p.precondition, self.atoms, self.values))
+                self.switch(p, self.triggered(p.precondition))
 
     def switch(self, process, on: bool) -> None:
         if on and process not in self.active:
@@ -251,11 +277,12 @@ class Simulation:
         events, processes = [], []
         if flow.changing:
             for e in self.task.events:
-                t = first_true(e.precondition, self.atoms, flow, horizon)
+                t = first_true(e.precondition, self.atoms, flow, horizon, self.semantics)
                 if t is not None:
                     events.append((t, e))
             for p in self.task.processes:
-                t = first_interval(p.precondition, self.atoms, flow, horizon, p not in self.active)
+                t = first_interval(p.precondition, self.atoms, flow, horizon, p not in self.active,
+                                   self.semantics)
                 if t is not None and not (t == 0 and p in self.switched):
                     processes.append((t, p))
         if not events and not processes:
@@ -273,7 +300,7 @@ class Simulation:
             return
         start = float(self.time)
         for source, condition in self.invariants():
-            found = first_violation(condition, self.atoms, flow, end)
+            found = first_violation(condition, self.atoms, flow, end, self.semantics)
             if found is None:
                 continue
             t, witness, part = found
@@ -293,11 +320,23 @@ class Simulation:
 
     def check_global_invariants(self) -> None:
         for inv in self.task.invariants:
-            if not holds(inv.condition, self.atoms, self.values):
-                part = violated_part(inv.condition, self.atoms, self.values)
+            if not self.holds(inv.condition):
+                part = self.violated(inv.condition)
                 self.fail("invariant", f"the invariant {self.explain(part)} of {inv.name} is "
                           f"false at time {format_time(self.time)}", condition=part,
                           source=inv.name)
+
+    # ------------------------------------------------------------------ conditions
+
+    def holds(self, cond: Condition, duration: float | None = None) -> bool:
+        return holds(cond, self.atoms, self.values, duration, self.compare)
+
+    def triggered(self, cond: Condition) -> bool:
+        """Whether the precondition of an event or process holds now."""
+        return holds_if_defined(cond, self.atoms, self.values, self.compare)
+
+    def violated(self, cond: Condition, duration: float | None = None) -> Condition:
+        return violated_part(cond, self.atoms, self.values, duration, self.compare)
 
     # ------------------------------------------------------------------ reporting
 

@@ -1,0 +1,48 @@
+"""The two readings of a PDDL+ plan that casplan plans and validates for
+(DESIGN.md, Validation), as one record that the encoder, the planner and the
+validator all take.
+
+- ``val`` (the default): VAL's reading. Every comparison at a time point holds
+  within a fixed slack of 1e-4, crossings within 0.01 after a time point are
+  not seen (VAL's "remove small roots"), and the plan ends at its last happening.
+- ``exact``: the reading of ENHSP, Patty and Nyx. Comparisons are exact
+  (``(> x 0)`` is false at ``x = 0``), up to the rounding of the validator's
+  floating-point arithmetic (``EXACT_TOLERANCE``: a value within it of the
+  bound counts as on the bound, so ``<=``, ``>=`` and ``=`` hold there and
+  ``<``, ``>`` do not); every crossing counts; and the plan may end by waiting
+  after its last happening until a time ``T`` (its last line ``T: @PlanEND``)
+  at which the goal holds, in the state that the processes and events reach
+  by then.
+
+Both let the events enabled in the initial state fire at time 0, before the
+plan's first happening, and both keep time continuous.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+
+from .record import record
+
+# relative to the larger of 1 and the magnitudes compared
+EXACT_TOLERANCE = 1e-9
+
+
+@record(frozen=True)
+class Semantics:
+    name: str
+    slack: Fraction              # how far a comparison at a point may miss its bound
+    ignored_roots: float         # crossings this soon after a time point are not seen
+    end_by_waiting: bool         # a plan may end after its last happening, at @PlanEND
+
+
+VAL = Semantics("val", Fraction(1, 10_000), 0.01, False)
+EXACT = Semantics("exact", Fraction(0), 0.0, True)
+SEMANTICS = {s.name: s for s in (VAL, EXACT)}
+
+
+def semantics(name: str) -> Semantics:
+    """The semantics called ``name`` (ValueError for another name)."""
+    try:
+        return SEMANTICS[name]
+    except KeyError:
+        raise ValueError(f"unknown semantics {name!r} (known: {', '.join(SEMANTICS)})") from None
