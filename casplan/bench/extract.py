@@ -6,9 +6,11 @@ decoration:
 - casplan and VAL-style plans: ``0.000: (generate gen) [1000.000]``;
 - SMTPlan+: carriage returns everywhere, ``0.0:<TAB>(generate gen) [1000.0]``,
   ``[0.0]`` on instantaneous steps, ``12.49?`` for inexact numbers;
-- ENHSP: a ``Found Plan:`` block whose lines include ``-----waiting----``
-  and the processes and events that fired (only the domain tells those from
-  actions), a ``@PlanEND`` line in saved plans;
+- ENHSP: a ``Found Plan:`` block whose lines include ``-----waiting---- [T]``
+  (a wait until ``T``: when the last wait ends after the last step, the plan
+  ends by waiting, at ``T: @PlanEND``) and the processes and events that fired
+  (only the domain tells those from actions), a ``@PlanEND`` line in saved
+  plans;
 - Nyx: ``TIME:<TAB>action(args)<TAB>[0.0]``, without parentheses.
 
 Times and durations are copied as printed (less the ``?``), never re-rounded, so
@@ -28,6 +30,8 @@ STEP = re.compile(rf"^\s*(?P<time>{NUMBER})\??\s*:\s*(?P<body>.*?)"
                   rf"\s*(?:\[\s*(?P<duration>{NUMBER})\??\s*\])?\s*$")
 NYX_CALL = re.compile(r"^(?P<name>[^\s()]+)\((?P<args>[^()]*)\)$")
 NO_PLAN = ("no plan found", "problem unsolvable")   # SMTPlan+ and Nyx, ENHSP
+END = re.compile(rf"^\s*(?P<time>{NUMBER})\s*:\s*@PlanEND\s*$", re.I)
+WAIT = re.compile(rf"^\s*{NUMBER}\s*:\s*-+waiting-+\s*\[\s*(?P<until>{NUMBER})\s*\]\s*$")
 ENHSP_PLAN = "Found Plan:"
 
 
@@ -62,28 +66,33 @@ class Extracted:
     said_no_plan: bool                 # the planner said it found none
     horizon: int | None = None         # from casplan's --json output, when given
     message: str = ""                  # ... and its word on the outcome
+    end: str | None = None             # the plan ends by waiting until then
 
     def text(self) -> str:
-        return "".join(step.line() + "\n" for step in self.steps or ())
+        end = "" if self.end is None else f"{self.end}: @PlanEND\n"
+        return "".join(step.line() + "\n" for step in self.steps or ()) + end
 
     def plan(self) -> Plan:
         """As casplan's plan type, for its length and makespan."""
         return Plan(tuple(PlanStep(Fraction(s.time), s.name, s.duration and Fraction(s.duration))
-                          for s in self.steps or ()))
+                          for s in self.steps or ()),
+                    None if self.end is None else Fraction(self.end))
 
 
-def extract(output: str, vocabulary: Vocabulary) -> Extracted:
+def extract(output: str, vocabulary: Vocabulary, ends: bool = False) -> Extracted:
     """The plan in a planner's standard output: casplan's ``--json`` object (the plan's
     text under ``text`` or ``plan``, the horizon under ``stats.horizon`` or ``steps``),
-    or text."""
+    or text. With ``ends`` (where plans may end by waiting, casplan/semantics.py),
+    a plan keeps its end."""
     data = _json_object(output)
     if data is None:
-        return _text_plan(output, vocabulary)
+        return _text_plan(output, vocabulary, ends)
     text = next((data[key] for key in ("text", "plan") if isinstance(data.get(key), str)), None)
     horizon = (data.get("stats") or {}).get("horizon", data.get("steps"))
-    steps = None if text is None else _text_plan(text, vocabulary).steps or ()
-    return Extracted(steps, False, horizon if isinstance(horizon, int) else None,
-                     str(data.get("message") or ""))
+    inner = None if text is None else _text_plan(text, vocabulary, ends, enhsp=False)
+    return Extracted(None if inner is None else inner.steps or (), False,
+                     horizon if isinstance(horizon, int) else None,
+                     str(data.get("message") or ""), None if inner is None else inner.end)
 
 
 def _json_object(output: str) -> dict | None:
@@ -96,13 +105,27 @@ def _json_object(output: str) -> dict | None:
     return data if isinstance(data, dict) and "plan" in data else None
 
 
-def _text_plan(output: str, vocabulary: Vocabulary) -> Extracted:
+def _text_plan(output: str, vocabulary: Vocabulary, ends: bool = False,
+               enhsp: bool = True) -> Extracted:
     lines = output.splitlines()                      # also splits on SMTPlan+'s bare '\r'
-    block = _enhsp_block(lines)
+    block = _enhsp_block(lines) if enhsp else None
     found = (_step(line, vocabulary) for line in (lines if block is None else block))
     steps = tuple(step for step in found if step is not None)
     said_no_plan = any(phrase in output.lower() for phrase in NO_PLAN)
-    return Extracted(steps if steps or block is not None else None, said_no_plan and not steps)
+    return Extracted(steps if steps or block is not None else None, said_no_plan and not steps,
+                     end=_end(lines if block is None else block, steps) if ends else None)
+
+
+def _end(lines: list[str], steps: tuple[Step, ...]) -> str | None:
+    """Where a plan ends by waiting: its ``T: @PlanEND``, or the end of ENHSP's
+    last wait, when that is after its last step."""
+    ends = [m["until"] for m in map(WAIT.match, lines) if m] + \
+        [m["time"] for m in map(END.match, lines) if m]
+    if not ends:
+        return None
+    end = max(ends, key=Fraction)
+    last = max((Fraction(s.time) + Fraction(s.duration or 0) for s in steps), default=Fraction(0))
+    return end if Fraction(end) > last else None
 
 
 def _enhsp_block(lines: list[str]) -> list[str] | None:

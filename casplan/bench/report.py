@@ -50,8 +50,10 @@ def render(session: Session, plots: list[tuple[str, str]], *, level: int = 1, br
     table = "Table 1, fixed horizon" if settings.mode == "fixed" else "Table 2, cumulative times"
     horizon = f", horizon {settings.steps}" if settings.steps else ""
     size = f"{len(session.families())} folder(s), {len(session.instances)} problem(s)"
-    parts = [f"{h} casplan bench: {size}, {settings.mode} mode{horizon}, {settings.time_limit:g} s limit", "",
-             _header(session), ""]
+    judged = ("" if settings.semantics == "val" else
+              f"; every planner planned for and was judged under --semantics {settings.semantics}")
+    parts = [f"{h} casplan bench: {size}, {settings.mode} mode{horizon}, {settings.time_limit:g} s limit"
+             f"{judged}", "", _header(session), ""]
     if not brief:
         parts += [f"{h}# Times per family (layout of the paper's {table})", "",
                   LEGEND.format(tolerance=settings.tolerance), ""]

@@ -51,12 +51,15 @@ class Planner:
                             .replace("{problem}", shlex.quote(str(instance.problem.resolve()))))
 
 
-def casplan_planner(casplan_command: str, mode: str, steps: int | None) -> Planner:
-    """``casplan plan`` in the session's mode; with ``--json`` when that casplan has it,
-    for the horizon it reached."""
+def casplan_planner(casplan_command: str, mode: str, steps: int | None,
+                    semantics: str = "val") -> Planner:
+    """``casplan plan`` in the session's mode and semantics; with ``--json`` when that
+    casplan has it, for the horizon it reached."""
     if mode == "fixed" and steps is None:
         raise CasplanError("--mode fixed needs --steps K (the horizon of every run)")
     args = f" --steps {steps}" if mode == "fixed" else f" --max-steps {steps}" if steps else ""
+    if semantics != "val":
+        args += f" --semantics {semantics}"
     try:
         help_text = subprocess.run(f"{casplan_command} plan --help", shell=True, capture_output=True,
                                    text=True, env=own_environment(), timeout=60).stdout
@@ -103,6 +106,7 @@ class Settings:
     logs: Path
     give_up: int = 0               # after this many timeouts in a folder, skip its later problems
     budget: float | None = None    # seconds for the whole session; later runs are skipped
+    semantics: str = "val"         # how casplan plans and every plan is judged (casplan/semantics.py)
 
 
 @dataclass(frozen=True)
@@ -232,7 +236,7 @@ class _Runner:
                     env=own_environment() if planner.is_casplan else None)
         stdout = out.read_text(errors="replace")
         stderr = err.read_text(errors="replace")
-        found = extract(stdout, self._vocabulary(instance.domain))
+        found = extract(stdout, self._vocabulary(instance.domain), settings.semantics != "val")
         status = _status(m, found, planner.is_casplan)
         common = dict(family=instance.family, instance=instance.name, planner=planner.name,
                       mode=settings.mode, status=status, wall=round(m.wall, 3),
@@ -244,7 +248,7 @@ class _Runner:
         plan = found.plan()
         plan_file = _log(base, "plan")
         plan_file.write_text(found.text())
-        verdict, metric, reason = self._validate(instance, plan_file, base)
+        verdict, metric, reason = self._validate(instance, plan_file, base, planner.is_casplan)
         horizon = found.horizon
         if horizon is None and planner.is_casplan and settings.mode == "fixed":
             horizon = settings.steps
@@ -261,11 +265,18 @@ class _Runner:
                     self.vocabularies[domain] = Vocabulary(frozenset(), frozenset())
             return self.vocabularies[domain]
 
-    def _validate(self, instance: Instance, plan_file: Path, base: Path) -> tuple[str, float | None, str]:
-        """The validation step in its own process: (verdict, metric, reason)."""
+    def _validate(self, instance: Instance, plan_file: Path, base: Path,
+                  is_casplan: bool) -> tuple[str, float | None, str]:
+        """The validation step in its own process: (verdict, metric, reason). A
+        peer's actions at one instant are sequenced under exact semantics
+        (casplan.bench.check)."""
         q = shlex.quote
+        semantics = self.settings.semantics
+        if semantics != "val" and not is_casplan:
+            semantics += " sequenced"
         command = (f"{q(sys.executable)} -m casplan.bench.check {q(str(instance.domain))} "
-                   f"{q(str(instance.problem))} {q(str(plan_file))} {self.settings.tolerance}")
+                   f"{q(str(instance.problem))} {q(str(plan_file))} {self.settings.tolerance} "
+                   f"{semantics}")
         out, err = _log(base, "check.stdout"), _log(base, "check.stderr")
         m = measure(command, out, err, self.settings.time_limit, env=own_environment())
         stdout = out.read_text(errors="replace")

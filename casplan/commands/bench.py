@@ -41,6 +41,11 @@ def configure(parser) -> None:
                         help="how to invoke casplan (default: this python -m casplan); "
                              "'plan DOMAIN PROBLEM ...' is appended")
     parser.add_argument("--only", metavar="GLOB", help="only the problems whose name matches, e.g. 'p0[1-3]'")
+    parser.add_argument("--semantics", choices=("val", "exact"), default="val",
+                        help="how casplan plans and how every plan (casplan's and the peers') is "
+                             "judged: val (VAL's reading, the default) or exact (exact comparisons, "
+                             "plans may end by waiting; a peer's actions at one instant, as ENHSP "
+                             "prints them, are spaced by the tolerance)")
     parser.add_argument("--tolerance", type=float, default=0.001,
                         help="the validator's tolerance, as VAL's -t (default 0.001)")
     parser.add_argument("--give-up", type=int, default=0, metavar="N",
@@ -62,7 +67,8 @@ def run(args) -> int:
                                  run_session)
     if args.time_limit <= 0 or args.jobs < 1 or (args.steps is not None and args.steps < 0):
         raise CasplanError("--time-limit must be positive, --jobs at least 1, --steps not negative")
-    planners = [casplan_planner(args.casplan_command or DEFAULT_CASPLAN, args.mode, args.steps)]
+    planners = [casplan_planner(args.casplan_command or DEFAULT_CASPLAN, args.mode, args.steps,
+                                args.semantics)]
     planners += [peer_planner(spec) for spec in args.peer]
     if len({p.name for p in planners}) != len(planners):
         raise CasplanError("two planners have the same name")
@@ -71,7 +77,7 @@ def run(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     settings = Settings(mode=args.mode, steps=args.steps, time_limit=args.time_limit, jobs=args.jobs,
                         tolerance=args.tolerance, logs=Path(args.logs) if args.logs else out / "logs",
-                        give_up=args.give_up, budget=args.budget)
+                        give_up=args.give_up, budget=args.budget, semantics=args.semantics)
     # a `kill` (SIGTERM) would end this process at once and leave the run in
     # progress going on without its time limit: it stops the runs first, as Ctrl-C does
     signal.signal(signal.SIGTERM, _terminated)

@@ -1,0 +1,4 @@
+(define (problem fill-1)
+  (:domain fill)
+  (:init (= (level) 0))
+  (:goal (full)))
