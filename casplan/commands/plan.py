@@ -158,8 +158,9 @@ def _as_json(result, text, loaded: float, total: float) -> dict:
         steps = [{"time": float(s.time), "action": s.name,
                   "duration": None if s.duration is None else float(s.duration)}
                  for s in sorted(result.plan.steps, key=lambda s: s.time)]
+    end = None if result.plan is None or result.plan.end is None else float(result.plan.end)
     return {"status": result.status, "message": result.message, "steps": result.steps,
-            "plan": steps, "text": text, "flows": result.flows, "contributions": result.parts,
+            "plan": steps, "end": end, "text": text, "flows": result.flows, "contributions": result.parts,
             "refinements": result.refinements, "left_out_statements": result.left_out,
             "progress": [{"steps": p.steps, "outcome": p.outcome, "ground": p.ground_time,
                           "solve": p.solve_time, **p.stats} for p in result.progress],

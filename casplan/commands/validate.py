@@ -1,7 +1,8 @@
 """Validate a timed plan against a PDDL+ domain and problem with the semantics of
-VAL, the community's reference validator: prints "Plan valid" and the final
-value (the metric, or the number of steps), or "Plan invalid" with the first
-violation. Exit status 0 valid, 1 invalid, 2 unusable input."""
+VAL, the community's reference validator (or, with --semantics exact, the exact
+reading of ENHSP and Patty): prints "Plan valid" and the final value (the
+metric, or the number of steps), or "Plan invalid" with the first violation.
+Exit status 0 valid, 1 invalid, 2 unusable input."""
 from __future__ import annotations
 
 import json

@@ -9,9 +9,10 @@ form of ``left - right``). Two readings are needed:
   every value it returns is a plain rational);
 - a *switch* (the condition of a process or event, under must semantics) is
   where the validator sees the condition change. It compares with VAL's fixed
-  slack (``x > c`` holds from ``x > c - slack`` on), so the encoding puts the
-  switching points there too, with the truth value and its negation each given
-  as written and as closure (for the two ends of a step).
+  slack (``x > c`` holds from ``x > c - slack`` on; no slack under exact
+  semantics, casplan/semantics.py), so the encoding puts the switching points
+  there too, with the truth value and its negation each given as written and
+  as closure (for the two ends of a step).
 """
 from __future__ import annotations
 
