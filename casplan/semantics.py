@@ -9,10 +9,12 @@ validator all take.
   (``(> x 0)`` is false at ``x = 0``), up to the rounding of the validator's
   floating-point arithmetic (``EXACT_TOLERANCE``: a value within it of the
   bound counts as on the bound, so ``<=``, ``>=`` and ``=`` hold there and
-  ``<``, ``>`` do not); every crossing counts; and the plan may end by waiting
-  after its last happening until a time ``T`` (its last line ``T: @PlanEND``)
-  at which the goal holds, in the state that the processes and events reach
-  by then.
+  ``<``, ``>`` do not); every crossing counts; an event that continuous
+  change enables at the instant of a happening fires before the happening (as
+  ENHSP and Patty apply them: the events after each wait, then the actions;
+  VAL fires it after the happening); and the plan may end by waiting after its
+  last happening until a time ``T`` (its last line ``T: @PlanEND``) at which
+  the goal holds, in the state that the processes and events reach by then.
 
 Both let the events enabled in the initial state fire at time 0, before the
 plan's first happening, and both keep time continuous.
@@ -32,11 +34,12 @@ class Semantics:
     name: str
     slack: Fraction              # how far a comparison at a point may miss its bound
     ignored_roots: float         # crossings this soon after a time point are not seen
+    events_first: bool           # events enabled at a happening's instant fire before it
     end_by_waiting: bool         # a plan may end after its last happening, at @PlanEND
 
 
-VAL = Semantics("val", Fraction(1, 10_000), 0.01, False)
-EXACT = Semantics("exact", Fraction(0), 0.0, True)
+VAL = Semantics("val", Fraction(1, 10_000), 0.01, False, False)
+EXACT = Semantics("exact", Fraction(0), 0.0, True, True)
 SEMANTICS = {s.name: s for s in (VAL, EXACT)}
 
 

@@ -55,6 +55,16 @@ def test_events_enabled_in_the_initial_state_fire_before_the_first_happening():
     assert (val.category, str(val.condition)) == ("precondition", "(not (crashed))")
 
 
+def test_events_enabled_just_at_a_happening_fire_before_it_under_exact():
+    exact = judge("timer", "5: (answer)\n", EXACT)
+    assert exact.valid, exact.message
+    val = judge("timer", "5: (answer)\n", VAL)                   # ring fires after the answer
+    assert (val.category, str(val.condition)) == ("precondition", "(rang)")
+    for semantics in ("val", "exact"):                            # the planner leaves room
+        found = plan(task_of("timer"), PlannerOptions(semantics=semantics, max_steps=3))
+        assert found.status == "plan" and found.plan.steps[0].time > 5
+
+
 def test_a_plan_may_end_by_waiting_under_exact_only():
     waited = judge("fill", "0: (open)\n5: @PlanEND\n", EXACT)
     assert waited.valid and waited.time == 5, waited.message        # full fires at 5, then the goal

@@ -16,7 +16,7 @@ from ..semantics import EXACT_TOLERANCE, VAL, Semantics
 from ..task.expr import (And, Atom, Compare, Condition, Expr, Fluent, Not, Op, Or,
                          apply_float, compare_values, evaluate)
 
-SLACK = 1e-4
+SLACK = float(VAL.slack)      # 1e-4
 Comparer = Callable[[Compare, float, float], bool]
 
 
@@ -72,8 +72,9 @@ def exact_compare(c: Compare, left: float, right: float) -> bool:
 
 
 def comparer(semantics: Semantics) -> Comparer:
-    """How ``semantics`` decides a comparison at a point."""
-    return val_compare if semantics.slack == VAL.slack else exact_compare
+    """How ``semantics`` decides a comparison at a point: with VAL's slack, or
+    exactly (the two semantics of casplan/semantics.py)."""
+    return val_compare if semantics.slack else exact_compare
 
 
 def ieee_divide(a: float, b: float) -> float:

@@ -13,7 +13,9 @@ in cascade until none is enabled, an event never firing twice at one instant.
 The plan ends at its last happening, where the goal must hold; under exact
 semantics a plan may state a later end (``T: @PlanEND``), up to which the world
 evolves further, and the goal is checked there, after the events at ``T``.
-Comparisons at points are decided as the semantics says (``comparer``).
+Comparisons at points are decided as the semantics says (``comparer``), and
+under exact semantics the events that the evolution enables just at a
+happening fire before it.
 """
 from __future__ import annotations
 
@@ -86,6 +88,8 @@ class Simulation:
             self.check_global_invariants()
             for happening in points:
                 self.advance(happening.time)
+                if self.semantics.events_first:
+                    self.settle()
                 self.apply(happening)
                 self.settle()
                 self.check_global_invariants()

@@ -1,0 +1,4 @@
+(define (problem timer-1)
+  (:domain timer)
+  (:init (= (clock) 0))
+  (:goal (answered)))
