@@ -71,7 +71,9 @@ def test_baxter_plans(problem):
 @pytest.mark.slow
 @pytest.mark.parametrize("problem", ["p14", "p15"])
 def test_baxter_long_plans(problem):
-    assert_valid(*solve("baxter", problem))
+    # p15's twelve steps take about 35 s of CPU: the limit leaves room for a
+    # loaded machine, where its wall time doubles
+    assert_valid(*solve("baxter", problem, time_limit=300))
 
 
 def test_integers_beyond_32_bits_are_decimal_strings():

@@ -17,7 +17,7 @@ from tests.test_encode_facts import generator_task
 
 def solve(folder, problem, root=BENCHMARKS, **options):
     task = load_task(root / folder / "domain.pddl", root / folder / f"{problem}.pddl")
-    return task, plan(task, PlannerOptions(time_limit=60, **options))
+    return task, plan(task, PlannerOptions(**{"time_limit": 60, **options}))
 
 
 def assert_valid(task, result):
