@@ -49,6 +49,7 @@ def test_an_event_whose_successor_reads_unknown_values_does_not_refire():
     assert refiring(with_events(guarded, reset), SLACK) == []
 
 
+@pytest.mark.shared
 def test_baxter_wraps_refire_and_are_forbidden():
     folder = BENCHMARKS / "baxter"
     task = load_task(folder / "domain.pddl", folder / "p01.pddl")
@@ -62,6 +63,7 @@ def test_fluents_changed_only_by_constant_rates_get_a_scale():
 
 
 @pytest.mark.parametrize("problem", ["p11", "p12"])
+@pytest.mark.shared
 def test_baxter_plans(problem):
     assert_valid(*solve("baxter", problem))
 
@@ -69,7 +71,9 @@ def test_baxter_plans(problem):
 @pytest.mark.slow
 @pytest.mark.parametrize("problem", ["p14", "p15"])
 def test_baxter_long_plans(problem):
-    assert_valid(*solve("baxter", problem))
+    # p15's twelve steps take about 35 s of CPU: the limit leaves room for a
+    # loaded machine, where its wall time doubles
+    assert_valid(*solve("baxter", problem, time_limit=300))
 
 
 def test_integers_beyond_32_bits_are_decimal_strings():

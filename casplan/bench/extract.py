@@ -66,6 +66,8 @@ class Extracted:
     said_no_plan: bool                 # the planner said it found none
     horizon: int | None = None         # from casplan's --json output, when given
     message: str = ""                  # ... and its word on the outcome
+    first_metric: float | None = None  # ... with --optimise: its first plan's metric
+    optimality: str = ""               # ... and what it proved about its last plan
     end: str | None = None             # the plan ends by waiting until then
 
     def text(self) -> str:
@@ -81,18 +83,22 @@ class Extracted:
 
 def extract(output: str, vocabulary: Vocabulary, ends: bool = False) -> Extracted:
     """The plan in a planner's standard output: casplan's ``--json`` object (the plan's
-    text under ``text`` or ``plan``, the horizon under ``stats.horizon`` or ``steps``),
-    or text. With ``ends`` (where plans may end by waiting, casplan/semantics.py),
-    a plan keeps its end."""
+    text under ``text`` or ``plan``, the horizon under ``horizon``, or ``stats.horizon``
+    or ``steps`` from casplans before format version 1), or text. With ``ends``
+    (where plans may end by waiting, casplan/semantics.py), a plan keeps its end."""
     data = _json_object(output)
     if data is None:
         return _text_plan(output, vocabulary, ends)
     text = next((data[key] for key in ("text", "plan") if isinstance(data.get(key), str)), None)
-    horizon = (data.get("stats") or {}).get("horizon", data.get("steps"))
+    horizon = data.get("horizon", (data.get("stats") or {}).get("horizon", data.get("steps")))
     inner = None if text is None else _text_plan(text, vocabulary, ends, enhsp=False)
+    improvements = data.get("improvements") or [{}]
+    first = improvements[0].get("metric") if isinstance(improvements[0], dict) else None
     return Extracted(None if inner is None else inner.steps or (), False,
                      horizon if isinstance(horizon, int) else None,
-                     str(data.get("message") or ""), None if inner is None else inner.end)
+                     str(data.get("message") or ""),
+                     first if isinstance(first, (int, float)) else None,
+                     str(data.get("optimality") or ""), None if inner is None else inner.end)
 
 
 def _json_object(output: str) -> dict | None:

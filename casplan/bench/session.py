@@ -52,12 +52,16 @@ class Planner:
 
 
 def casplan_planner(casplan_command: str, mode: str, steps: int | None,
-                    semantics: str = "val") -> Planner:
+                    optimise_within: float | None = None, semantics: str = "val") -> Planner:
     """``casplan plan`` in the session's mode and semantics; with ``--json`` when that
-    casplan has it, for the horizon it reached."""
+    casplan has it, for the horizon it reached; with ``--optimise`` and a time limit of
+    its own of ``optimise_within`` seconds when given (it then ends with its best plan,
+    before the session's limit would kill it)."""
     if mode == "fixed" and steps is None:
         raise CasplanError("--mode fixed needs --steps K (the horizon of every run)")
     args = f" --steps {steps}" if mode == "fixed" else f" --max-steps {steps}" if steps else ""
+    if optimise_within is not None:
+        args += f" --optimise --time-limit {optimise_within:g}"
     if semantics != "val":
         args += f" --semantics {semantics}"
     try:
@@ -106,6 +110,7 @@ class Settings:
     logs: Path
     give_up: int = 0               # after this many timeouts in a folder, skip its later problems
     budget: float | None = None    # seconds for the whole session; later runs are skipped
+    optimise: bool = False         # casplan runs with --optimise
     semantics: str = "val"         # how casplan plans and every plan is judged (casplan/semantics.py)
 
 
@@ -126,6 +131,8 @@ class Run:
     metric: float | None = None
     exit_code: int | None = None
     reason: str = ""               # why it is not a validated plan, in one line
+    first_metric: float | None = None   # with --optimise: the metric of casplan's first plan
+    optimality: str = ""           # with --optimise: what casplan proved about its last plan
 
     @property
     def validated(self) -> bool:
@@ -228,67 +235,13 @@ class _Runner:
         return Run(instance.family, instance.name, planner.name, settings.mode, "skipped", reason=reason)
 
     def _execute(self, instance: Instance, planner: Planner) -> Run:
-        settings = self.settings
-        base = settings.logs / instance.family / f"{instance.name}.{planner.name}"
-        base.parent.mkdir(parents=True, exist_ok=True)
-        out, err = _log(base, "stdout"), _log(base, "stderr")
-        m = measure(planner.command_for(instance), out, err, settings.time_limit,
-                    env=own_environment() if planner.is_casplan else None)
-        stdout = out.read_text(errors="replace")
-        stderr = err.read_text(errors="replace")
-        found = extract(stdout, self._vocabulary(instance.domain), settings.semantics != "val")
-        status = _status(m, found, planner.is_casplan)
-        common = dict(family=instance.family, instance=instance.name, planner=planner.name,
-                      mode=settings.mode, status=status, wall=round(m.wall, 3),
-                      memory=round(m.max_rss / 2**20, 1), exit_code=m.exit_code)
-        if status != "solved":
-            reason = (f"time limit {settings.time_limit:g} s" if status == "timeout"
-                      else _one_line(found.message) if found.message else _reason(stdout, stderr, m))
-            return Run(**common, reason=reason)
-        plan = found.plan()
-        plan_file = _log(base, "plan")
-        plan_file.write_text(found.text())
-        verdict, metric, reason = self._validate(instance, plan_file, base, planner.is_casplan)
-        horizon = found.horizon
-        if horizon is None and planner.is_casplan and settings.mode == "fixed":
-            horizon = settings.steps
-        return Run(**common, verdict=verdict, horizon=horizon, plan_length=len(plan.steps),
-                   makespan=float(plan.makespan()), metric=metric, reason=reason)
+        return execute(instance, planner, self.settings, self._vocabulary(instance.domain))
 
     def _vocabulary(self, domain: Path) -> Vocabulary:
         with self.lock:
             if domain not in self.vocabularies:
-                try:               # the parser's warnings are in the planner's own stderr already
-                    with contextlib.redirect_stderr(io.StringIO()):
-                        self.vocabularies[domain] = Vocabulary.of_domain(domain)
-                except CasplanError:      # unreadable domain: keep every name, the validator will say
-                    self.vocabularies[domain] = Vocabulary(frozenset(), frozenset())
+                self.vocabularies[domain] = vocabulary_of(domain)
             return self.vocabularies[domain]
-
-    def _validate(self, instance: Instance, plan_file: Path, base: Path,
-                  is_casplan: bool) -> tuple[str, float | None, str]:
-        """The validation step in its own process: (verdict, metric, reason). A
-        peer's actions at one instant are sequenced under exact semantics
-        (casplan.bench.check)."""
-        q = shlex.quote
-        semantics = self.settings.semantics
-        if semantics != "val" and not is_casplan:
-            semantics += " sequenced"
-        command = (f"{q(sys.executable)} -m casplan.bench.check {q(str(instance.domain))} "
-                   f"{q(str(instance.problem))} {q(str(plan_file))} {self.settings.tolerance} "
-                   f"{semantics}")
-        out, err = _log(base, "check.stdout"), _log(base, "check.stderr")
-        m = measure(command, out, err, self.settings.time_limit, env=own_environment())
-        stdout = out.read_text(errors="replace")
-        if m.timed_out:
-            return "unchecked", None, f"validator: time limit {self.settings.time_limit:g} s"
-        if m.exit_code != 0:
-            return "unchecked", None, "validator: " + _reason(stdout, err.read_text(errors="replace"), m)
-        report = json.loads(stdout)
-        if report["verdict"] == "valid":
-            return "valid", report["metric"], ""
-        verdict = "invalid" if report["verdict"] == "invalid" else "unchecked"
-        return verdict, None, _one_line(f"{report['category']}: {report['message']}")
 
     def _report(self, done: int, instance: Instance, run: Run) -> None:
         words = [f"[{done}/{self.total}]", instance.label, run.planner, run.status]
@@ -299,6 +252,71 @@ class _Runner:
         if run.reason and not run.validated:
             words.append(f"({run.reason})")
         print(" ".join(words), file=self.progress, flush=True)
+
+
+def vocabulary_of(domain: Path) -> Vocabulary:
+    """What the domain says about names in a plan; every name kept for a domain
+    casplan cannot read (the validator will say what is wrong with it)."""
+    try:                   # the parser's warnings are in the planner's own stderr already
+        with contextlib.redirect_stderr(io.StringIO()):
+            return Vocabulary.of_domain(domain)
+    except CasplanError:
+        return Vocabulary(frozenset(), frozenset())
+
+
+def execute(instance: Instance, planner: Planner, settings: Settings, vocabulary: Vocabulary) -> Run:
+    """One planner on one instance: measured, its plan extracted and validated (a
+    session's run, and ``casplan.bench.one``'s for campaigns on Downward Lab)."""
+    base = settings.logs / instance.family / f"{instance.name}.{planner.name}"
+    base.parent.mkdir(parents=True, exist_ok=True)
+    out, err = _log(base, "stdout"), _log(base, "stderr")
+    m = measure(planner.command_for(instance), out, err, settings.time_limit,
+                env=own_environment() if planner.is_casplan else None)
+    stdout = out.read_text(errors="replace")
+    stderr = err.read_text(errors="replace")
+    found = extract(stdout, vocabulary, settings.semantics != "val")
+    status = _status(m, found, planner.is_casplan)
+    common = dict(family=instance.family, instance=instance.name, planner=planner.name,
+                  mode=settings.mode, status=status, wall=round(m.wall, 3),
+                  memory=round(m.max_rss / 2**20, 1), exit_code=m.exit_code)
+    if status != "solved":
+        reason = (f"time limit {settings.time_limit:g} s" if status == "timeout"
+                  else _one_line(found.message) if found.message else _reason(stdout, stderr, m))
+        return Run(**common, reason=reason)
+    plan = found.plan()
+    plan_file = _log(base, "plan")
+    plan_file.write_text(found.text())
+    verdict, metric, reason = _validate(plan_file, base, instance, settings, planner.is_casplan)
+    horizon = found.horizon
+    if horizon is None and planner.is_casplan and settings.mode == "fixed":
+        horizon = settings.steps
+    return Run(**common, verdict=verdict, horizon=horizon, plan_length=len(plan.steps),
+               makespan=float(plan.makespan()), metric=metric, reason=reason,
+               first_metric=found.first_metric, optimality=found.optimality)
+
+
+def _validate(plan_file: Path, base: Path, instance: Instance, settings: Settings,
+              is_casplan: bool = True) -> tuple[str, float | None, str]:
+    """The validation step in its own process: (verdict, metric, reason). A
+    peer's actions at one instant are sequenced under exact semantics
+    (casplan.bench.check)."""
+    q = shlex.quote
+    semantics = settings.semantics if is_casplan or settings.semantics == "val" \
+        else f"{settings.semantics} sequenced"
+    command = (f"{q(sys.executable)} -m casplan.bench.check {q(str(instance.domain))} "
+               f"{q(str(instance.problem))} {q(str(plan_file))} {settings.tolerance} {semantics}")
+    out, err = _log(base, "check.stdout"), _log(base, "check.stderr")
+    m = measure(command, out, err, settings.time_limit, env=own_environment())
+    stdout = out.read_text(errors="replace")
+    if m.timed_out:
+        return "unchecked", None, f"validator: time limit {settings.time_limit:g} s"
+    if m.exit_code != 0:
+        return "unchecked", None, "validator: " + _reason(stdout, err.read_text(errors="replace"), m)
+    report = json.loads(stdout)
+    if report["verdict"] == "valid":
+        return "valid", report["metric"], ""
+    verdict = "invalid" if report["verdict"] == "invalid" else "unchecked"
+    return verdict, None, _one_line(f"{report['category']}: {report['message']}")
 
 
 def _log(base: Path, suffix: str) -> Path:

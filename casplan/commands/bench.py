@@ -41,11 +41,6 @@ def configure(parser) -> None:
                         help="how to invoke casplan (default: this python -m casplan); "
                              "'plan DOMAIN PROBLEM ...' is appended")
     parser.add_argument("--only", metavar="GLOB", help="only the problems whose name matches, e.g. 'p0[1-3]'")
-    parser.add_argument("--semantics", choices=("val", "exact"), default="val",
-                        help="how casplan plans and how every plan (casplan's and the peers') is "
-                             "judged: val (VAL's reading, the default) or exact (exact comparisons, "
-                             "plans may end by waiting; a peer's actions at one instant, as ENHSP "
-                             "prints them, are spaced by the tolerance)")
     parser.add_argument("--tolerance", type=float, default=0.001,
                         help="the validator's tolerance, as VAL's -t (default 0.001)")
     parser.add_argument("--give-up", type=int, default=0, metavar="N",
@@ -53,6 +48,15 @@ def configure(parser) -> None:
                              "(default 0: never)")
     parser.add_argument("--budget", type=float, metavar="S",
                         help="wall seconds for the whole session; runs not started by then are skipped")
+    parser.add_argument("--semantics", choices=("val", "exact"), default="val",
+                        help="how casplan plans and how every plan (casplan's and the peers') is "
+                             "judged: val (VAL's reading, the default) or exact (exact comparisons, "
+                             "plans may end by waiting; a peer's interfering actions at one "
+                             "instant, as ENHSP prints them, go one tolerance apart)")
+    parser.add_argument("--optimise", "--optimize", action="store_true",
+                        help="run casplan with --optimise (its own time limit a little under "
+                             "--time-limit, so that it ends with its best plan) and report the "
+                             "metric of its first and of its last plan")
     parser.add_argument("--brief", action="store_true",
                         help="report coverage and the cactus plot only, no table or plot per family "
                              "(for sweeps over many folders)")
@@ -67,7 +71,8 @@ def run(args) -> int:
                                  run_session)
     if args.time_limit <= 0 or args.jobs < 1 or (args.steps is not None and args.steps < 0):
         raise CasplanError("--time-limit must be positive, --jobs at least 1, --steps not negative")
-    planners = [casplan_planner(args.casplan_command or DEFAULT_CASPLAN, args.mode, args.steps,
+    within = optimise_within(args.time_limit) if args.optimise else None
+    planners = [casplan_planner(args.casplan_command or DEFAULT_CASPLAN, args.mode, args.steps, within,
                                 args.semantics)]
     planners += [peer_planner(spec) for spec in args.peer]
     if len({p.name for p in planners}) != len(planners):
@@ -77,7 +82,8 @@ def run(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     settings = Settings(mode=args.mode, steps=args.steps, time_limit=args.time_limit, jobs=args.jobs,
                         tolerance=args.tolerance, logs=Path(args.logs) if args.logs else out / "logs",
-                        give_up=args.give_up, budget=args.budget, semantics=args.semantics)
+                        give_up=args.give_up, budget=args.budget, optimise=args.optimise,
+                        semantics=args.semantics)
     # a `kill` (SIGTERM) would end this process at once and leave the run in
     # progress going on without its time limit: it stops the runs first, as Ctrl-C does
     signal.signal(signal.SIGTERM, _terminated)
@@ -96,6 +102,12 @@ def run(args) -> int:
     return 1 if rejected else 0
 
 
+def optimise_within(limit: float) -> float:
+    """casplan's own time limit when optimising under the session's ``limit``:
+    room to print, validate and exit before the session would kill it."""
+    return max(limit * 0.5, limit - max(2.0, limit * 0.1))
+
+
 def _terminated(signum, frame) -> None:
     raise SystemExit(128 + signum)
 
@@ -105,5 +117,5 @@ def _draw(session, out: Path, brief: bool) -> list[tuple[str, str]]:
     try:
         return draw(session, out, brief)
     except ImportError:
-        warn("matplotlib is not installed: no plots drawn")
+        warn("matplotlib is not installed: no plots drawn (pip install 'casplan[bench]')")
         return []
