@@ -7,6 +7,9 @@ traceback; each sub-command decides its other exit statuses.
 from __future__ import annotations
 
 import gc
+import time
+
+STARTED = time.perf_counter()       # the time limit counts from here (limits.began)
 
 # the cyclic garbage collector, run every 700 allocations by default, took
 # about 2 ms of a small plan's 80 (measured with callgrind); casplan's data are
@@ -16,10 +19,11 @@ gc.set_threshold(70_000, 10, 10)
 import argparse  # noqa: E402
 import importlib  # noqa: E402
 import os  # noqa: E402
-import signal  # noqa: E402
 import sys  # noqa: E402
 
+from . import limits  # noqa: E402
 from .errors import CasplanError  # noqa: E402
+from .limits import LimitReached  # noqa: E402
 
 COMMANDS = ("plan", "validate", "check", "encode", "bench")
 
@@ -59,15 +63,6 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
-def _interrupted(signum, frame) -> None:
-    """Ctrl-C outside ``bench``: a KeyboardInterrupt raised inside one of clingo's
-    callbacks makes clingo print "error in SolveEventHandler::on_statistics going
-    to terminate" and exit 1, so the process ends here instead, at once.
-    (``bench`` keeps the KeyboardInterrupt: it must stop its runs first.)"""
-    print("casplan: interrupted", file=sys.stderr)
-    os._exit(130)
-
-
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     only = argv[0] if argv and argv[0] in COMMANDS else None
@@ -77,6 +72,9 @@ def main(argv: list[str] | None = None) -> int:
     except CasplanError as error:
         print(error, file=sys.stderr)
         return 2
+    except LimitReached as reached:
+        print(f"casplan: {reached}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("casplan: interrupted", file=sys.stderr)
         return 130
@@ -92,9 +90,11 @@ def entry() -> None:
     interpreter's teardown, which (freeing clingo's grounder and solver and
     every module) took 8 of the 80 ms a small plan takes, measured. Files are
     closed by then; only the standard streams need flushing. Ctrl-C ends the
-    process at once too (see ``_interrupted``)."""
+    process at once, whatever it is doing (``limits.watch``); ``bench`` keeps
+    Python's KeyboardInterrupt instead: it must stop its runs first."""
     if sys.argv[1:2] != ["bench"]:
-        signal.signal(signal.SIGINT, _interrupted)
+        limits.began = STARTED
+        limits.watch()
     status = main()
     for stream in (sys.stdout, sys.stderr):
         try:

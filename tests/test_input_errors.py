@@ -126,7 +126,7 @@ def test_missing_file(tmp_path):
     path = str(tmp_path / "nowhere.pddl")
     with pytest.raises(CasplanError) as info:
         parse_domain(path)
-    assert info.value.location == path and "cannot read file" in info.value.message
+    assert info.value.location == path and "cannot read the domain" in info.value.message
 
 
 @pytest.mark.parametrize("text", ["", "  \n; only a comment\n"])

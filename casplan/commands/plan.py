@@ -7,6 +7,7 @@ stderr. Exit status: 0 plan found, 1 no plan within the bound or the time
 limit, 2 bad or unsupported input."""
 from __future__ import annotations
 
+import os
 import sys
 import time
 
@@ -27,7 +28,11 @@ def configure(parser) -> None:
     parser.add_argument("--step", type=positive_int, default=1, metavar="S",
                         help="horizon increment in cumulative mode (default 1)")
     parser.add_argument("--time-limit", type=positive_number, metavar="SECONDS",
-                        help="give up after this long")
+                        help="give up after this long (reading, grounding, encoding, solving "
+                             "and validating included)")
+    parser.add_argument("--memory-limit", type=positive_number, metavar="MB",
+                        help="give up once the process has used this much memory (default: "
+                             "no limit)")
     parser.add_argument("--encoding", choices=("basic", "heur", "estim"), default=None,
                         help="encoding variant (default: the fastest measured, see bench/RESULTS.md)")
     parser.add_argument("--solver", choices=("lpx", "ezcsp"), default="lpx",
@@ -44,16 +49,21 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
+    from .. import limits
     from ..planner import DEFAULT_VARIANT, PlannerOptions, plan
     from ..task import load_task
+    limits.start(args.time_limit, args.memory_limit)
     if args.output:
         check_output(args.output, (args.domain, args.problem))
     started = time.perf_counter()
     task = load_task(args.domain, args.problem)
     loaded = time.perf_counter() - started
+    left = limits.remaining()
+    if left == 0:
+        raise limits.LimitReached("time limit reached")
     options = PlannerOptions(variant=args.encoding or DEFAULT_VARIANT, solver=args.solver,
                              steps=args.steps, max_steps=args.max_steps, step=args.step,
-                             time_limit=args.time_limit, tolerance=args.tolerance,
+                             time_limit=left, tolerance=args.tolerance,
                              symmetry=not args.no_symmetry, statistics=args.stats or args.json)
 
     def progress(p) -> None:
@@ -81,22 +91,59 @@ def run(args) -> int:
         sys.stdout.write(text)
     else:
         print(f"casplan: {result.message}", file=sys.stderr)
+    if args.output and text is None:
+        print(f"casplan: no plan, so nothing was written to {args.output}"
+              + (" (it keeps what it held before)" if os.path.exists(args.output) else ""),
+              file=sys.stderr)
     if failure:
         raise failure
     return 0 if text is not None else 1
 
 
 def _write(path: str, text: str):
-    """Write the plan to ``path`` before stdout (whose reader may be gone); a
-    failure (the disk full, the directory gone since the check) is returned, to
-    be raised once the plan is on stdout, so that the plan is not lost."""
+    """Write the plan to ``path`` before stdout (whose reader may be gone): to a
+    temporary file in the same directory, then renamed over ``path``, so that
+    ``path`` holds either its old contents or the whole plan, even if the
+    process is killed (a path that is not a regular file, /dev/stdout, is
+    written directly). A failure (the disk full, the directory gone since the
+    check) is returned, to be raised once the plan is on stdout, so that the
+    plan is not lost."""
     from ..errors import CasplanError
+    target = os.path.realpath(path)             # through a link, as open() would write
     try:
-        with open(path, "w", encoding="utf-8") as file:
-            file.write(text)
+        if os.path.exists(target) and not os.path.isfile(target):
+            with open(target, "w", encoding="utf-8") as file:
+                file.write(text)
+        else:
+            _replace(target, text)
     except OSError as error:
         return CasplanError(f"cannot write the plan: {error.strerror or error}", path)
     return None
+
+
+def _replace(target: str, text: str) -> None:
+    """Write ``text`` to a new file beside ``target`` and rename it to ``target``,
+    with the permissions of the file it replaces (or those of a new file)."""
+    import tempfile
+    from .. import limits
+    folder, name = os.path.split(target)
+    descriptor, temporary = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
+    limits.temporary.add(temporary)
+    try:
+        with open(descriptor, "w", encoding="utf-8") as file:
+            file.write(text)
+        if os.path.exists(target):
+            mode = os.stat(target).st_mode & 0o7777
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = 0o666 & ~umask
+        os.chmod(temporary, mode)
+        os.replace(temporary, target)
+    finally:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        limits.temporary.discard(temporary)
 
 
 def _flow_report(result) -> list[str]:

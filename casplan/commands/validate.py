@@ -26,10 +26,10 @@ def configure(parser) -> None:
 def run(args) -> int:
     from ..errors import CasplanError
     from ..task import load_task
-    from ..validate import read_plan, validate
+    from ..validate import read_plan_file, validate
     try:
         task = load_task(args.domain, args.problem)
-        plan = read_plan(args.plan, task)
+        plan = read_plan_file(args.plan, task)     # a path, whatever it holds: plan(1).txt
     except CasplanError as error:
         if not args.json:
             raise

@@ -182,8 +182,16 @@ planned(t) :- occurs(til(K),t).
 % least a separation apart, so that VAL sees them as distinct (its mutex rule)
 :- occurs(E,t), event(E), planned(t).
 &sum{ tend(t); -tstart(t) } >= P/Q :- planned(t), separation(P,Q), t > 0.
-% happenings in one step must not interfere
-:- occurs(H1,t), occurs(H2,t), mutex(H1,H2).
+% happenings in one step must not interfere: on each resource R (an atom or a
+% fluent, encode/interference.py), no two of them with one on side a and the
+% other on side b; both(R,H) puts H on both sides
+busy(R,S,t) :- occurs(H,t), side(R,H,S).
+busy(R,a,t) :- occurs(H,t), both(R,H).
+busy(R,b,t) :- occurs(H,t), both(R,H).
+:- occurs(H,t), side(R,H,a), busy(R,b,t).
+:- occurs(H,t), side(R,H,b), busy(R,a,t).
+crowded(R,t) :- both(R,_), #count{ H : occurs(H,t), both(R,H); H : occurs(H,t), side(R,H,_) } >= 2.
+:- occurs(H,t), both(R,H), crowded(R,t).
 
 % Boolean effects (an add wins over a delete) and inertia
 holds(F,J) :- occurs(H,t), add(H,F), J = t+1.

@@ -4,21 +4,29 @@ that the effects of a step can be written as one equation per fluent.
 
 Two happenings interfere when one adds an atom the other deletes, one changes
 an atom the other reads, or one changes a fluent the other reads or changes.
+Each of these is a clash on one resource (an atom or a fluent) between a
+happening on its side ``a`` and another on its side ``b``: adders against
+deleters, changers against readers, writers against writers and readers. The
+clashes are given as the sides of each resource, which base.lp turns into
+constraints of a size linear in the sides, instead of all pairs (a thousand
+tanks that refuel one generator are half a million pairs).
 """
 from __future__ import annotations
 
 from collections import defaultdict
-from itertools import product
 
+from ..limits import checkpoint
 from ..task.expr import atoms_of, comparisons_of, fluents_of
 
 
-def mutex_pairs(happenings: dict[str, tuple]) -> list[tuple[str, str]]:
-    """Sorted pairs of interfering happening terms. ``happenings`` maps a term to
-    (condition read or None, effect, expressions read ...)."""
+def resources(happenings: dict[str, tuple]) -> list[tuple[frozenset[str], frozenset[str]]]:
+    """The sides (a, b) of every resource on which two happenings can clash,
+    each once. ``happenings`` maps a term to (condition read or None, effect,
+    expressions read ...)."""
     adders, deleters, readers = defaultdict(set), defaultdict(set), defaultdict(set)
     writers, fluent_readers = defaultdict(set), defaultdict(set)
     for term, (cond, effect, *exprs) in happenings.items():
+        checkpoint()
         if cond is not None:
             for atom, _ in atoms_of(cond):
                 readers[atom].add(term)
@@ -34,14 +42,22 @@ def mutex_pairs(happenings: dict[str, tuple]) -> list[tuple[str, str]]:
         for e in exprs:
             for f in fluents_of(e):
                 fluent_readers[f].add(term)
-    pairs: set[tuple[str, str]] = set()
-
-    def clash(first, second) -> None:
-        pairs.update((min(a, b), max(a, b)) for a, b in product(first, second) if a != b)
-
+    sides = []
     for atom in set(adders) | set(deleters):
-        clash(adders[atom], deleters[atom])
-        clash(adders[atom] | deleters[atom], readers[atom])
+        sides.append((adders[atom], deleters[atom]))
+        sides.append((adders[atom] | deleters[atom], readers[atom]))
     for f, ws in writers.items():
-        clash(ws, ws | fluent_readers[f])
-    return sorted(pairs)
+        sides.append((ws, ws | fluent_readers[f]))
+    found = {(frozenset(a), frozenset(b)) for a, b in sides if a and b and len(a | b) > 1}
+    return sorted(found, key=lambda ab: (sorted(ab[0]), sorted(ab[1])))
+
+
+def resource_facts(happenings: dict[str, tuple]) -> list[str]:
+    """``side(R,H,a)``, ``side(R,H,b)`` and ``both(R,H)`` (H on both sides) for
+    the resources of ``resources``, numbered R = 0, 1, ..."""
+    out = []
+    for r, (a, b) in enumerate(resources(happenings)):
+        out.extend(f"both({r},{h})." for h in sorted(a & b))
+        out.extend(f"side({r},{h},a)." for h in sorted(a - b))
+        out.extend(f"side({r},{h},b)." for h in sorted(b - a))
+    return out

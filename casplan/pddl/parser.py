@@ -19,9 +19,10 @@ from fractions import Fraction
 from typing import Callable, Iterable, Mapping
 
 from ..errors import CasplanError, UnsupportedError, warn
-from ..task.expr import (ARITHMETIC, COMPARISONS, FUNCTIONS, ONE, TRUE, Atom,
+from ..task.expr import (ARITHMETIC, COMPARISONS, FUNCTIONS, MAX_EXPONENT, ONE, TRUE, Atom,
                          Compare, Condition, DurationVar, Equal, Expr, Fluent, Not,
-                         Num, Op, Quantified, make_and, make_or, simplify)
+                         Num, Op, Quantified, decimal, in_range, make_and,
+                         make_or, out_of_range, rough, simplify)
 from .ast import (ActionSchema, AddEffect, ConditionalEffect, ConstraintSchema,
                   ContinuousEffect, DeleteEffect, Domain, DurationConstraint,
                   DurativeActionSchema, Effect, Metric, NumericEffect, Parameters,
@@ -99,7 +100,18 @@ def _number(sym: Sym) -> Fraction:
     """The exact value of a decimal number token such as ``0.1``, ``1e3``, ``.5``, ``-2``."""
     if not _NUMBER.fullmatch(sym.text):
         raise _error(f"bad number {_found(sym)}: expected digits such as 12, -0.5 or 1e3", sym)
-    return Fraction(sym.text)
+    try:
+        return decimal(sym.text)
+    except ValueError as problem:
+        raise _error(f"the number {_found(sym)} is {problem}", sym) from None
+
+
+def _check_exponent(exponent: Expr, node: Node) -> None:
+    """A constant exponent must be at most MAX_EXPONENT in magnitude: (^ x 10000)
+    expands to a polynomial of that degree, (^ 3 1000000000) to a billion bits."""
+    if isinstance(exponent, Num) and abs(exponent.value) > MAX_EXPONENT:
+        raise _error(f"the exponent {rough(exponent.value)[:30]} is too large: casplan "
+                     f"takes exponents from -{MAX_EXPONENT} to {MAX_EXPONENT}", node)
 
 
 def _is_number(sym: Sym) -> bool:
@@ -120,11 +132,18 @@ def _edit_distance(a: str, b: str) -> int:
     return row[-1]
 
 
+# the edit distance takes time quadratic in the names' lengths: no hint for longer ones
+_MAX_HINTED = 64
+
+
 def _typo_of(name: str, names: Iterable[str]) -> str | None:
     """The declared name that ``name`` is most likely a misspelling of, if any:
     one edit away (two for names of 8 characters or more)."""
+    if len(name) > _MAX_HINTED:
+        return None
     limit = 1 + len(name) // 8
-    best = min(names, key=lambda n: _edit_distance(name, n), default=None)
+    near = [n for n in names if abs(len(n) - len(name)) <= limit]
+    best = min(near, key=lambda n: _edit_distance(name, n), default=None)
     return best if best is not None and _edit_distance(name, best) <= limit else None
 
 
@@ -411,6 +430,8 @@ class _Body:
         args = tuple(self.expr(a, env) for a in node[1:])
         if op in ("/", "^"):
             _check_args(node, op, 2)
+        if op == "^":
+            _check_exponent(simplify(args[1]), node[2])
         elif not args:
             raise _error(f"expected at least one argument for '{op}'", node)
         if op == "-" and len(args) == 1:
@@ -544,7 +565,7 @@ class _Body:
 
 def parse_domain(path: str) -> Domain:
     """Read and check a PDDL+ domain file."""
-    return _domain(read_file(path))
+    return _domain(read_file(path, "the domain"))
 
 
 def parse_domain_text(text: str, filename: str = "domain.pddl") -> Domain:
@@ -810,7 +831,7 @@ _OPERATORS: dict[str, Callable[[Domain, SList, _Body], None]] = {
 
 def parse_problem(path: str, domain: Domain) -> Problem:
     """Read a PDDL+ problem file and check it against ``domain``."""
-    return _problem(read_file(path), domain)
+    return _problem(read_file(path, "the problem"), domain)
 
 
 def parse_problem_text(text: str, domain: Domain, filename: str = "problem.pddl") -> Problem:
@@ -917,6 +938,8 @@ def _init_literal(node: Node, body: _Body) -> AddEffect | DeleteEffect | Numeric
         value = simplify(body.expr(node[2], {}))
         if not isinstance(value, Num):
             raise _error(f"expected a number, found {_found(node[2])}", node[2])
+        if not in_range(value.value):
+            raise _error(f"the value {rough(value.value)} is {out_of_range(value.value)}", node[2])
         return NumericEffect("assign", body.fluent(node[1], {}), value)
     if head == "not":
         _check_args(node, "not", 1)
@@ -966,8 +989,9 @@ def _undeclared_in_init(kind: str, body: _Body, node: Node) -> bool:
     if kind == "function":
         body.warnings.once(f"init {sym.text}", f"undeclared function '{sym.text}' is declared "
                            f"from its value in :init {_declared(table)}", sym.where)
+        args = node[1:] if isinstance(node, SList) else ()     # (= name 5) takes none
         table[sym.text] = tuple((f"?x{i}", body.objects.get(getattr(a, "text", ""), "object"))
-                                for i, a in enumerate(node[1:]))
+                                for i, a in enumerate(args))
         return False
     body.warnings.once(f"init {sym.text}", f"undeclared {kind} '{sym.text}' in :init is ignored "
                        f"{_declared(table)}", sym.where)

@@ -8,6 +8,7 @@ first complete form (an extra ``)`` or a stray section).
 """
 from __future__ import annotations
 
+import os
 import re
 from typing import Union
 
@@ -64,6 +65,9 @@ _TOKEN = re.compile(r";[^\n]*|[()]|[^\s();]+")
 # Real domains nest a few dozen lists deep; the parser and the grounder recurse
 # once per level, and past a few hundred levels Python's stack would overflow.
 MAX_DEPTH = 200
+# Messages quote names, and the "did you mean" hint compares them: no real
+# name comes near this length.
+MAX_NAME = 1000
 
 
 @record(frozen=True, slots=True)
@@ -96,6 +100,9 @@ def tokenize(text: str, file: str) -> list[Sym]:
                 joined_warned = True
             tokens.append(Sym("?" + word.lower(), file, prev.line, prev.col))
             continue
+        if len(word) > MAX_NAME:
+            raise CasplanError(f"a name of {len(word)} characters: casplan reads names of up "
+                               f"to {MAX_NAME}", f"{file}:{line}:{start - line_start + 1}")
         tokens.append(Sym(word.lower(), file, line, start - line_start + 1))
     end = len(text)
     tokens.append(Sym("", file, line + text.count("\n", last, end),
@@ -152,26 +159,52 @@ def read_text(text: str, file: str) -> Document:
     return Document(form, tuple(trailing))
 
 
+# far beyond any real domain or problem (or plan); a stream such as /dev/zero
+# or /dev/urandom must not be read into memory to the end
+MAX_FILE_BYTES = 64 * 2**20
+_CHUNK = 2**20
+
+
 def read_source(path: str, what: str = "file") -> str:
     """The text of the file at ``path`` (``what`` names it in errors): a
-    missing, unreadable or binary file is a CasplanError at ``path``; a UTF-8
-    byte-order mark is dropped; a file that is not UTF-8 is read as Latin-1,
-    with a warning at its first such byte."""
+    missing, unreadable, binary or too large file is a CasplanError at ``path``;
+    a UTF-8 byte-order mark is dropped; a file that is not UTF-8 is read as
+    Latin-1, with a warning at its first such byte."""
+    shown = shown_path(path)
+    if not str(path):
+        raise CasplanError(f"the name of {what} is empty: expected a file name")
+    chunks: list[bytes] = []
+    size = 0
     try:
         with open(path, "rb") as file:
-            data = file.read()
+            while chunk := file.read(_CHUNK):
+                if b"\0" in chunk:
+                    data = b"".join(chunks) + chunk
+                    line, col = _byte_position(data, data.index(b"\0"))
+                    raise CasplanError("binary file (a NUL byte here): expected text",
+                                       f"{shown}:{line}:{col}")
+                size += len(chunk)
+                if size > MAX_FILE_BYTES:
+                    raise CasplanError(f"larger than {MAX_FILE_BYTES // 2**20} MB: casplan "
+                                       f"reads files up to that size", shown)
+                chunks.append(chunk)
     except OSError as exc:
-        raise CasplanError(f"cannot read {what}: {exc.strerror or exc}", str(path)) from None
-    if b"\0" in data:
-        line, col = _byte_position(data, data.index(b"\0"))
-        raise CasplanError("binary file (a NUL byte here): expected text", f"{path}:{line}:{col}")
+        raise CasplanError(f"cannot read {what}: {exc.strerror or exc}", shown) from None
+    data = b"".join(chunks)
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         line, col = _byte_position(data, exc.start)
         warn(f"not UTF-8 (byte 0x{data[exc.start]:02x}): the file is read as Latin-1",
-             f"{path}:{line}:{col}")
+             f"{shown}:{line}:{col}")
         return data.decode("latin-1")
+
+
+def shown_path(path: str | os.PathLike) -> str:
+    """``path`` as messages show it: quoted where it has white space at an end or
+    a character that cannot be seen (' ', 'plan\\n.txt')."""
+    text = os.fspath(path)
+    return text if text and text == text.strip() and text.isprintable() else repr(text)
 
 
 def _byte_position(data: bytes, offset: int) -> tuple[int, int]:
@@ -180,6 +213,7 @@ def _byte_position(data: bytes, offset: int) -> tuple[int, int]:
     return data.count(b"\n", 0, offset) + 1, offset - line_start + 1
 
 
-def read_file(path: str) -> Document:
-    """Read a PDDL file; a missing or unreadable file is a CasplanError at ``path``."""
-    return read_text(read_source(path), str(path))
+def read_file(path: str, what: str = "file") -> Document:
+    """Read a PDDL file; a missing or unreadable file is a CasplanError at ``path``
+    (``what`` names it: "the domain", "the problem")."""
+    return read_text(read_source(path, what), shown_path(path))

@@ -10,6 +10,7 @@ the validator converts them to floats once.
 from __future__ import annotations
 
 import math
+import sys
 from fractions import Fraction
 from typing import Callable, Iterable, Iterator, Mapping, Union
 
@@ -82,6 +83,53 @@ def num(value) -> Num:
     return Num(Fraction(value))
 
 
+# Numbers are exact rationals, but the validator simulates and the plan is
+# printed in doubles: a number outside a double's normal range (or its text
+# 1e-999999999, whose exact value has a billion digits) is refused where it is
+# written, and exact powers stop where their digits would explode.
+LARGEST = Fraction(sys.float_info.max)
+SMALLEST = Fraction(sys.float_info.min)
+MAX_NUMBER_TEXT = 1000          # characters of one number
+MAX_EXACT_BITS = 100_000        # of an exact power's numerator or denominator
+MAX_EXPONENT = 1000             # of a constant integer exponent written in a file
+
+
+def decimal(text: str) -> Fraction:
+    """The exact value of the decimal number ``text`` (12, -0.5, 1e3, .5);
+    ValueError saying why not ("too large: ...") when it is too long or outside
+    the range of ``in_range``."""
+    if len(text) > MAX_NUMBER_TEXT:
+        raise ValueError(f"too long ({len(text)} characters): casplan reads numbers of up "
+                         f"to {MAX_NUMBER_TEXT}")
+    approximate = float(text)
+    if approximate == 0 and not any(c in "123456789" for c in text.lower().partition("e")[0]):
+        return Fraction(0)          # Fraction("0e999999999") would compute 10 ** 999999999
+    value = Fraction(text) if math.isfinite(approximate) and approximate else None
+    if value is None or not in_range(value):
+        raise ValueError(out_of_range(approximate))
+    return value
+
+
+def in_range(value: Fraction) -> bool:
+    """Whether ``value`` is 0 or within the normal range of a double."""
+    return value == 0 or SMALLEST <= abs(value) <= LARGEST
+
+
+def out_of_range(value: Fraction | float) -> str:
+    """Why a number outside the range of ``in_range`` is refused."""
+    if abs(value) > 1:
+        return "too large: casplan takes magnitudes up to 1.8e308 (a double's)"
+    return "too small: casplan takes magnitudes from 2.2e-308 (a double's) and 0"
+
+
+def rough(value: Fraction) -> str:
+    """``value`` for a message, also where a double cannot hold it."""
+    if in_range(value):
+        return format_number(value)
+    bits = abs(value.numerator).bit_length() - value.denominator.bit_length()
+    return f"{'-' if value < 0 else ''}about 1e{round(bits * math.log10(2))}"
+
+
 def apply_float(op: str, args: list[float]) -> float:
     """The value of ``op`` on floats (the validator's and the numerical method's arithmetic)."""
     if op == "+":
@@ -121,7 +169,9 @@ def _apply_exact(op: str, args: list[Fraction]) -> Fraction | None:
         return None if args[1] == 0 else args[0] / args[1]
     if op == "^":
         base, exponent = args
-        if exponent.denominator == 1 and (base != 0 or exponent >= 0):
+        size = max(base.numerator.bit_length(), base.denominator.bit_length())
+        if exponent.denominator == 1 and (base != 0 or exponent >= 0) \
+                and abs(exponent) * size <= MAX_EXACT_BITS:
             return base ** int(exponent)
         return None
     if op == "abs":

@@ -11,6 +11,7 @@ from itertools import product
 from typing import Iterable, Iterator
 
 from ..errors import CasplanError, UnsupportedError
+from ..limits import checkpoint
 from ..pddl import ast
 from ..pddl.types import Types
 from . import model
@@ -173,6 +174,7 @@ class Grounder:
                 return
             var = params[i][0]
             for obj in domains[i]:
+                checkpoint()
                 binding[var] = obj
                 if self._static_ok(by_depth.get(i, ()), binding):
                     yield from extend(i + 1)

@@ -1,6 +1,6 @@
 """casplan's plan validator: PDDL+ semantics as VAL implements them."""
-from .planfile import read_plan
+from .planfile import read_plan, read_plan_file
 from .report import Report
 from .simulate import validate
 
-__all__ = ["read_plan", "validate", "Report"]
+__all__ = ["read_plan", "read_plan_file", "validate", "Report"]

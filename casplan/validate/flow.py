@@ -25,11 +25,13 @@ from fractions import Fraction
 from typing import Callable, Mapping
 
 from ..task.expr import DurationVar, Expr, Fluent, Num, Op, compile_expr, fluents_of
+from ..limits import checkpoint
 from .conditions import value
 from .poly import Poly, ZERO_POLY
 
 TOLERANCE = 1e-10
 MAX_STEPS = 200_000
+SAMPLES = 256           # conditions are sampled at least this often over an interval
 
 
 def bind_duration(expr: Expr, duration: Fraction) -> Expr:
@@ -89,6 +91,11 @@ class Flow:
     # ------------------------------------------------------------ numeric case
 
     def _integrate(self) -> None:
+        """Set up the integration, which runs on demand (``_integrate_to``): the
+        search for the first event or process switch reads the flow in windows
+        of growing length, so that a switch early in a long interval (the
+        lander's nightfall, after which its charging is no longer stiff) ends
+        the integration there."""
         order = self.changing + self._read          # constants ride along, rate 0
         index = {f: i for i, f in enumerate(order)}
         funcs = [compile_expr(self.derivatives[f], index) for f in self.changing]
@@ -101,34 +108,60 @@ class Flow:
                 return [math.nan] * len(x)
 
         self._field = field
-        x = [self.start[f] for f in order]
-        t, h = 0.0, min(self.horizon, 1e-3)
-        steps = [(0.0, x)]
-        count = 0
-        while t < self.horizon and count < MAX_STEPS:
+        self._steps = [(0.0, [self.start[f] for f in order])]
+        self._times = [0.0]
+        self._cache: dict[float, list[float]] = {}
+        self._state = (0.0, min(self.horizon, 1e-3), 0)     # time, step size, attempts
+        self._done = False
+
+    def _integrate_to(self, until: float) -> None:
+        """Integrate on to at least ``until``. The steps are those of one
+        integration over the whole horizon, whatever ``until`` is."""
+        if self._done or self._times[-1] >= until:
+            return
+        t, h, count = self._state
+        x = self._steps[-1][1]
+        blown = False
+        while t < min(until, self.horizon) and count < MAX_STEPS:
             count += 1
+            if count % 256 == 0:
+                checkpoint()
             h = min(h, self.horizon - t)
-            new, err = _dopri_step(field, x, h)
+            new, err = _dopri_step(self._field, x, h)
             scale = max(1.0, max((abs(v) for v in x[:len(self.changing)]), default=1.0))
             if err <= TOLERANCE * scale * max(h, 1e-12) or h < 1e-12 or math.isnan(err):
                 t += h
                 x = new
-                steps.append((t, x))
+                self._steps.append((t, x))
+                self._times.append(t)
                 if math.isnan(err) or any(math.isnan(v) for v in x):
+                    blown = True
                     break
             factor = 0.9 * (TOLERANCE * scale * max(h, 1e-12) / err) ** 0.2 if err > 0 else 4.0
             h *= min(4.0, max(0.1, factor))
-        if t < self.horizon:                      # blew up or too stiff: no values beyond
-            steps.append((self.horizon, [math.nan] * len(x)))
-        self._steps = steps
-        self._times = [t for t, _ in steps]
-        self._cache: dict[float, list[float]] = {}
+        self._state = (t, h, count)
+        if t >= self.horizon or blown or count >= MAX_STEPS:
+            self._done = True
+            if t < self.horizon:                  # blew up or too stiff: no values beyond
+                self._steps.append((self.horizon, [math.nan] * len(x)))
+                self._times.append(self.horizon)
 
-    def sample_times(self) -> list[float]:
-        """Instants at which to sample a condition when looking for changes."""
-        grid = [] if self.polys is not None else list(self._times)
-        n = 256
-        grid += [self.horizon * i / n for i in range(n + 1)]
+    def windows(self) -> list[float]:
+        """Growing ends of [0, horizon] to search in turn for the first switch
+        (each a sample time, so that the samples in a window are all those there)."""
+        if self.polys is not None:
+            return [self.horizon]
+        return [self.horizon * 2**k / SAMPLES for k in range(SAMPLES.bit_length())]
+
+    def sample_times(self, until: float | None = None) -> list[float]:
+        """Instants at which to sample a condition when looking for changes (up
+        to ``until`` at least, the horizon by default)."""
+        if self.polys is not None:
+            grid = []
+        else:
+            self._integrate_to(self.horizon if until is None else until)
+            grid = list(self._times)
+        grid += [self.horizon * i / SAMPLES for i in range(SAMPLES + 1)]
         return sorted(set(grid))
 
     # ------------------------------------------------------------ values
@@ -144,6 +177,7 @@ class Flow:
             return values
         x = self._cache.get(t)
         if x is None:
+            self._integrate_to(t)
             i = max(0, bisect.bisect_right(self._times, t) - 1)
             t0, x = self._steps[i]
             if t > t0:

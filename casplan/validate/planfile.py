@@ -11,36 +11,38 @@ would be validated as if it were the plan the user meant.
 """
 from __future__ import annotations
 
-import math
 import os
 import re
-from fractions import Fraction
 
 from ..errors import CasplanError, warn
-from ..pddl.reader import read_source
+from ..pddl.reader import read_source, shown_path
 from ..plan import Plan, PlanStep
+from ..task.expr import decimal
 from ..task.model import DurativeAction, Task
 
-_NUMBER = r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
-_STEP = re.compile(
-    rf"\s*(?P<time>{_NUMBER})\s*:\s*\(\s*(?P<body>[^()\[\];]*?)\s*\)"
-    rf"\s*(?:\[\s*(?P<duration>{_NUMBER})\s*\])?\s*$")
+_NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
 
 
 def read_plan(source: str | os.PathLike, task: Task, name: str | None = None) -> Plan:
-    """The plan in ``source`` (a path, or the plan text itself when it is a str
-    holding a newline or a parenthesis, or is blank). Every step must name an
-    action of ``task`` with the right arguments; CasplanError otherwise, with
-    the location ``plan:line:col``."""
+    """The plan in ``source``: the plan text itself when it is a str holding a
+    newline or a parenthesis, or is blank; otherwise the path of a plan file
+    (see ``read_plan_file``). Every step must name an action of ``task`` with
+    the right arguments; CasplanError otherwise, with the location ``plan:line:col``."""
     if isinstance(source, os.PathLike) or not _looks_like_text(source):
-        path = os.fspath(source)
-        text = read_source(path, "the plan")
-        if not text.strip():        # a planner that crashed leaves such a file
-            warn("empty plan file: it is validated as the plan of no steps", path)
-        name = name or path
-    else:
-        text = source
-        name = name or "plan"
+        return read_plan_file(source, task)
+    return _steps(source, name or "plan", task)
+
+
+def read_plan_file(path: str | os.PathLike, task: Task) -> Plan:
+    """The plan in the file at ``path``, whatever the path looks like (the
+    command line's ``plan(1).txt`` or ' ' are paths too)."""
+    text = read_source(path, "the plan")
+    if not text.strip():        # a planner that crashed leaves such a file
+        warn("empty plan file: it is validated as the plan of no steps", shown_path(path))
+    return _steps(text, shown_path(path), task)
+
+
+def _steps(text: str, name: str, task: Task) -> Plan:
     steps = []
     for number, line in enumerate(text.splitlines(), start=1):
         content = line.split(";", 1)[0]
@@ -53,61 +55,103 @@ def _looks_like_text(source: str) -> bool:
     return not source.strip() or "\n" in source or "(" in source
 
 
+class _Malformed(Exception):
+    """Why a line is not a plan step, in the terms of the format, and at which column."""
+
+    def __init__(self, message: str, column: int):
+        super().__init__(message)
+        self.message, self.column = message, column
+
+
 def _read_step(line: str, number: int, name: str, task: Task) -> PlanStep:
     def error(message: str, column: int) -> CasplanError:
         return CasplanError(message, f"{name}:{number}:{column + 1}")
 
-    match = _STEP.fullmatch(line)
-    if match is None:
-        raise error(*_diagnose(line))
-    for group in ("time", "duration"):      # the simulation computes in floats too
-        if match[group] and math.isinf(float(match[group])):
-            raise error(f"the {group} {match[group]} is too large", match.start(group))
-    time = Fraction(match["time"])
+    try:
+        (time_text, time_at), (body, body_at), duration_field = _fields(line)
+    except _Malformed as bad:
+        raise error(bad.message, bad.column) from None
+    values = {}
+    for group, (text, at) in (("time", (time_text, time_at)), ("duration", duration_field)):
+        if text is not None:
+            try:
+                values[group] = decimal(text)
+            except ValueError as problem:
+                raise error(f"the {group} {text[:30]} is {problem}", at) from None
+    time = values["time"]
     if time < 0:
-        raise error(f"negative time {match['time']}", match.start("time"))
-    words = match["body"].lower().split()
+        raise error(f"negative time {time_text}", time_at)
+    words = body.lower().split()
     if not words:
-        raise error("a plan step needs an action name", match.start("body"))
+        raise error("a plan step needs an action name", body_at)
     action_name = " ".join(words)
     try:
         op = task.operator(action_name)
     except CasplanError as problem:
-        raise error(problem.message, match.start("body")) from None
+        raise error(problem.message, body_at) from None
     if op is None:
-        raise error(f"unknown action '{words[0]}'", match.start("body"))
-    duration = None if match["duration"] is None else Fraction(match["duration"])
+        raise error(f"unknown action '{words[0]}'", body_at)
+    duration = values.get("duration")
     if isinstance(op, DurativeAction):
         if duration is None:
             raise error(f"durative action '{words[0]}' needs a duration [d]", len(line.rstrip()))
         if duration < 0:
-            raise error(f"negative duration {match['duration']}", match.start("duration"))
+            raise error(f"negative duration {duration_field[0]}", duration_field[1])
     elif duration is not None:
         if duration != 0:
-            raise error(f"'{words[0]}' is instantaneous: it takes no duration",
-                        match.start("duration"))
+            raise error(f"'{words[0]}' is instantaneous: it takes no duration", duration_field[1])
         duration = None
     return PlanStep(time, action_name, duration, number)
 
 
-def _diagnose(line: str) -> tuple[str, int]:
-    """Why a line is not a plan step, in the terms of the format, and where."""
-    indent = len(line) - len(line.lstrip())
-    head = re.compile(rf"({_NUMBER})?\s*(:)?\s*(\()?").match(line, indent)
-    if not head.group(1):
-        if line.lstrip().lower().startswith("(define"):
-            return "this is a PDDL file, not a plan (the plan file comes after the problem)", indent
-        return f"expected 'TIME: (action args) [duration]', got '{line.strip()}'", indent
-    if not head.group(2):
-        return f"expected ':' after the time {head.group(1)}", head.end(1)
-    if not head.group(3):
-        return "expected '(' before the action name", head.end(2)
+def _fields(line: str) -> tuple[tuple[str, int], tuple[str, int], tuple[str | None, int]]:
+    """The texts and columns of the time, the body inside ``( )`` (any text
+    without parentheses: an object may be named ``tank]1``) and the duration
+    (None if there is none) of a plan step; _Malformed otherwise. Read by hand,
+    left to right, in time linear in the line (a regular expression with two
+    ways to match white space can backtrack for minutes on a long line)."""
+    at = _skip(line, 0)
+    time = _NUMBER.match(line, at)
+    if time is None:
+        if line[at:at + 7].lower() == "(define":
+            raise _Malformed("this is a PDDL file, not a plan (the plan file comes after the "
+                             "problem)", at)
+        raise _Malformed(f"expected 'TIME: (action args) [duration]', got "
+                         f"'{_shown(line.strip())}'", at)
+    at = _skip(line, time.end())
+    if not line.startswith(":", at):
+        raise _Malformed(f"expected ':' after the time {time.group()[:30]}", time.end())
+    opening = _skip(line, at + 1)
+    if not line.startswith("(", opening):
+        raise _Malformed("expected '(' before the action name", at + 1)
     if line.count("(") != line.count(")"):
-        return "unbalanced parentheses in the plan step", head.start(3)
-    close = line.index(")", head.end(3))
-    if "(" in line[head.end(3):close]:
-        return "expected '(action args)', found a '(' inside it", line.index("(", head.end(3))
-    rest = re.compile(rf"\s*(\[\s*{_NUMBER}\s*\])?\s*").match(line, close + 1)
-    if line[rest.end():].startswith("[") and not rest.group(1):
-        return "expected the duration as '[NUMBER]'", rest.end()
-    return f"unexpected '{line[rest.end():].strip()}' after the plan step", rest.end()
+        raise _Malformed("unbalanced parentheses in the plan step", opening)
+    close = line.index(")", opening)
+    inner = line.find("(", opening + 1, close)
+    if inner >= 0:
+        raise _Malformed("expected '(action args)', found a '(' inside it", inner)
+    body_at = _skip(line, opening + 1)
+    duration: tuple[str | None, int] = (None, close + 1)
+    at = _skip(line, close + 1)
+    if line.startswith("[", at):
+        number = _NUMBER.match(line, _skip(line, at + 1))
+        end = _skip(line, number.end()) if number else at
+        if number is None or not line.startswith("]", end):
+            raise _Malformed("expected the duration as '[NUMBER]'", at)
+        duration = (number.group(), number.start())
+        at = _skip(line, end + 1)
+    if at < len(line):
+        raise _Malformed(f"unexpected '{_shown(line[at:].strip())}' after the plan step", at)
+    return (time.group(), time.start()), (line[body_at:close].rstrip(), body_at), duration
+
+
+def _skip(line: str, at: int) -> int:
+    """The index of the first character at or after ``at`` that is not white space."""
+    while at < len(line) and line[at].isspace():
+        at += 1
+    return at
+
+
+def _shown(text: str) -> str:
+    """``text`` for a message, cut short."""
+    return text if len(text) <= 60 else text[:57] + "..."

@@ -46,7 +46,8 @@ class Along:
             if isinstance(curve, Poly):
                 points.update(real_roots(curve, 0.0, self.horizon))
             else:
-                points.update(_sampled_roots(curve, self.flow.sample_times(), self.horizon))
+                points.update(_sampled_roots(curve, self.flow.sample_times(self.horizon),
+                                                 self.horizon))
         return sorted(p for p in points if IGNORED_ROOTS < p < self.horizon)
 
     def pieces(self) -> Iterator[tuple[float, float]]:
