@@ -15,7 +15,7 @@ import os
 import re
 
 from ..errors import CasplanError, warn
-from ..pddl.reader import read_source, shown_path
+from ..pddl.reader import MAX_NAME, read_source, shown_path
 from ..plan import Plan, PlanStep
 from ..task.expr import decimal
 from ..task.model import DurativeAction, Task
@@ -84,6 +84,10 @@ def _read_step(line: str, number: int, name: str, task: Task) -> PlanStep:
     words = body.lower().split()
     if not words:
         raise error("a plan step needs an action name", body_at)
+    if any(len(w) > MAX_NAME for w in words):
+        longest = max(map(len, words))
+        raise error(f"a name of {longest} characters: casplan reads names of up to {MAX_NAME}",
+                    body_at)
     action_name = " ".join(words)
     try:
         op = task.operator(action_name)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+from ..limits import checkpoint
 from ..plan import Plan
 from ..task.expr import (Compare, Condition, DurationVar, Fluent, Op, compare_values,
                          comparisons_of, fluents_of, make_and)
@@ -223,6 +224,7 @@ class Simulation:
     def advance(self, until: Fraction) -> None:
         """Let the world evolve from the current time to the happening at ``until``."""
         for _ in range(MAX_SWITCHES):
+            checkpoint()
             horizon = float(until) - float(self.time)
             if horizon <= 0:
                 return
@@ -247,17 +249,21 @@ class Simulation:
 
     def next_switch(self, flow: Flow, horizon: float):
         """The first instant in [0, horizon) at which events fire or processes start
-        or stop, with those events and processes."""
+        or stop, with those events and processes. It is looked for in growing
+        windows of the flow (``Flow.windows``), so that an integrated flow is
+        computed only up to it."""
         events, processes = [], []
-        if flow.changing:
+        for limit in flow.windows() if flow.changing else ():
             for e in self.task.events:
-                t = first_true(e.precondition, self.atoms, flow, horizon)
+                t = first_true(e.precondition, self.atoms, flow, limit)
                 if t is not None:
                     events.append((t, e))
             for p in self.task.processes:
-                t = first_interval(p.precondition, self.atoms, flow, horizon, p not in self.active)
+                t = first_interval(p.precondition, self.atoms, flow, limit, p not in self.active)
                 if t is not None and not (t == 0 and p in self.switched):
                     processes.append((t, p))
+            if events or processes:
+                break
         if not events and not processes:
             return None, [], []
         when = min(t for t, _ in events + processes)

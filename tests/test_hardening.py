@@ -1,0 +1,294 @@
+"""Inputs at the edges (issue 19): each one once crashed casplan or made it hang.
+Now each is a clear message with exit status 2 (or a correct answer), and the
+limits of a run hold: --time-limit over every phase, --memory-limit, Ctrl-C."""
+from __future__ import annotations
+
+import contextlib
+import io
+import itertools
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import clingo
+import pytest
+
+from casplan import limits
+from casplan.cli import main
+from casplan.encode.facts import encode
+from casplan.task import load_task
+from casplan.task.expr import Num, Op, simplify
+from tests.corpus import BENCHMARKS
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
+from many_tanks import problem as many_tanks  # noqa: E402
+
+GENERATOR = BENCHMARKS / "generator-linear"
+DOMAIN, P02 = GENERATOR / "domain.pddl", GENERATOR / "p02.pddl"
+LANDER = BENCHMARKS / "planetary-lander"
+
+
+def run(*args, limit: float = 30) -> tuple[int, str, str]:
+    """Exit status, stdout and stderr of ``casplan ARGS`` in this process, which
+    a hang ends after ``limit`` seconds (as "time limit reached")."""
+    out, err = io.StringIO(), io.StringIO()
+    limits.start(limit)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            status = main([str(a) for a in args])
+    finally:
+        limits.start()
+    assert "time limit reached" not in err.getvalue()
+    return status, out.getvalue(), err.getvalue()
+
+
+def refused(args, *words, location=None):
+    status, _, err = run(*args)
+    assert status == 2, err
+    for word in words:
+        assert word in err, err
+    if location is not None:
+        assert err.splitlines()[-1].startswith(location), err
+    return err
+
+
+def edited(tmp_path, source: Path, old: str, new: str, name: str | None = None) -> Path:
+    text = source.read_text()
+    assert old in text
+    path = tmp_path / (name or source.name)
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+# ---------------------------------------------------------------- crashes
+
+def test_a_bare_undeclared_function_name_in_init_is_declared_with_a_warning(tmp_path):
+    problem = edited(tmp_path, P02, "(= (capacity gen)  1000)",
+                     "(= (capacity gen)  1000) (= undeclared_fn 5)")
+    status, _, err = run("check", DOMAIN, problem)
+    assert status == 0 and "undeclared function 'undeclared_fn'" in err
+
+
+@pytest.mark.parametrize("old, new, words", [
+    ("(= (fuelLevel gen)  980)", "(= (fuelLevel gen)  1e400)", "the number '1e400' is too large"),
+    ("(= (capacity gen)  1000)", "(= (capacity gen)  4.9e-324)", "'4.9e-324' is too small"),
+    ("(= (fuelLevel gen)  980)", "(= (fuelLevel gen)  1e-999999999)", "is too small"),
+    ("(= (fuelLevel gen)  980)", "(= (fuelLevel gen)  1e999999999)", "is too large"),
+    ("(= (capacity gen)  1000)", "(= (capacity gen) (* 1e300 1e300))",
+     "the value about 1e600 is too large"),
+    ("(= (capacity gen)  1000)", "(= (capacity gen) (^ 3 1000000000))",
+     "the exponent 1000000000 is too large: casplan takes exponents from -1000 to 1000"),
+])
+def test_numbers_out_of_range_are_refused_where_they_are_written(tmp_path, old, new, words):
+    problem = edited(tmp_path, P02, old, new)
+    line = 1 + problem.read_text()[:problem.read_text().index(new)].count("\n")
+    refused(("plan", DOMAIN, problem), words, location=f"{problem}:{line}:")
+
+
+@pytest.mark.parametrize("folder, old, new, words", [
+    ("generator-linear", "(at end (generator-ran))",
+     "(at end (generator-ran)) (at end (assign (capacity ?g) 1e400))", "too large"),
+    ("solar-rover", "(increase (roverenergy) 100)", "(increase (roverenergy) 1e400)", "too large"),
+    ("generator-linear-enhsp", "(increase (fuelLevel ?g) (* #t 2.0))",
+     "(increase (fuelLevel ?g) (* #t -1e400))", "'-1e400' is too large"),
+    ("generator-linear", "(over all (>= (fuelLevel ?g) 0))",
+     "(over all (>= (^ (fuelLevel ?g) 99999999999999999999) 0))", "the exponent"),
+])
+def test_numbers_out_of_range_in_domains(tmp_path, folder, old, new, words):
+    domain = edited(tmp_path, BENCHMARKS / folder / "domain.pddl", old, new)
+    refused(("plan", "--time-limit", 5, domain, BENCHMARKS / folder / "p01.pddl"), words,
+            location=f"{domain}:")
+
+
+def test_exact_powers_stop_before_their_digits_explode():
+    assert simplify(Op("^", (Num(3), Num(1000)))) == Num(3 ** 1000)
+    huge = Op("^", (Num(10 ** 300), Num(1000)))
+    assert simplify(huge) == huge                # left to the doubles: 1e300000 is no double
+
+
+def test_reading_a_stream_is_bounded():
+    refused(("check", DOMAIN, "/dev/zero"), "binary file", location="/dev/zero:1:1:")
+
+
+def test_a_file_larger_than_the_limit_is_refused(tmp_path):
+    big = tmp_path / "big.pddl"
+    with open(big, "w") as file:
+        file.write("(define (problem p) " + "(x)" * (23 * 2**20) + ")")
+    refused(("check", DOMAIN, big), "larger than 64 MB", location=f"{big}:")
+
+
+# ---------------------------------------------------------------- hangs
+
+def test_a_million_character_name_is_refused_at_once(tmp_path):
+    problem = edited(tmp_path, P02, "(available tank2)", "(available tank2) (available t"
+                     + "x" * 1_000_000 + ")")
+    refused(("check", DOMAIN, problem), "a name of 1000001 characters: casplan reads names of "
+            "up to 1000", location=f"{problem}:7:")
+
+
+def test_names_near_the_limit_get_short_messages_and_typo_hints_still_work(tmp_path):
+    problem = edited(tmp_path, P02, "(available tank2)", "(available tank2) (availablee tank2) "
+                     "(available " + "t" * 999 + ")")
+    err = refused(("check", DOMAIN, problem), "did you mean 'available'?")
+    assert len(err) < 2000
+
+
+@pytest.mark.parametrize("line, words", [
+    ("1e-99999999: (generate gen) [1000]", "the time 1e-99999999 is too small"),
+    ("0: (generate gen) [1e-99999999]", "the duration 1e-99999999 is too small"),
+    ("0: (generate gen) [1000]" + " " * 100_000 + "x", "unexpected 'x' after the plan step"),
+    ("0: (generate gen" + " " * 100_000 + "x", "unbalanced parentheses"),
+    ("0: (generate " + "g" * 100_000 + ") [1]", "a name of 100000 characters"),
+])
+def test_plan_lines_at_the_edges(tmp_path, line, words):
+    plan = tmp_path / "plan.txt"
+    plan.write_text(line + "\n")
+    refused(("validate", DOMAIN, P02, plan), words, location=f"{plan}:1:")
+
+
+def test_a_late_planetary_lander_step_validates_in_seconds(tmp_path):
+    """The lander's charging is stiff once the supply has grown for a long day;
+    the flow is integrated only up to nightfall, the first switch."""
+    plan = tmp_path / "plan.txt"
+    plan.write_text("100.000: (fullprepare unit1) [3.000]\n")
+    status, out, _ = run("validate", LANDER / "domain.pddl", LANDER / "p01.pddl", plan, limit=30)
+    assert status == 1 and "the goal is not satisfied at the end of the plan (time 103)" in out
+
+
+def test_interference_is_linear_in_the_tanks(tmp_path):
+    """A thousand tanks refuelling one generator: no longer half a million pairs."""
+    problem = tmp_path / "tanks.pddl"
+    problem.write_text(many_tanks(1000))
+    encoding = encode(load_task(DOMAIN, problem))
+    happenings = encoding.facts.count("durative(") * 2
+    interference = sum(encoding.facts.count(f"\n{name}(") for name in ("side", "both"))
+    assert happenings > 2000 and interference < 10 * happenings
+
+
+@pytest.mark.parametrize("folder, problem", [("generator-linear", "p02"),
+                                             ("car-linear", "p01"), ("solar-rover", "p01")])
+def test_the_sides_of_resources_forbid_exactly_the_interfering_pairs(folder, problem):
+    """base.lp's rules on the sides of each resource, solved with clingo for
+    every set of the happenings that have any, allow a set exactly when no two
+    of its members are on opposite sides of one resource (both(R,H): on both)."""
+    folder = BENCHMARKS / folder
+    encoding = encode(load_task(folder / "domain.pddl", folder / f"{problem}.pddl"))
+    facts = [line for line in encoding.facts.split("\n") if line.startswith(("side(", "both("))]
+    sides: dict[str, tuple[set, set]] = {}
+    for fact in facts:
+        resource, rest = fact[fact.index("(") + 1:-2].split(",", 1)
+        term, side = rest.rsplit(",", 1) if fact.startswith("side(") else (rest, "ab")
+        for s in side:
+            sides.setdefault(resource, (set(), set()))["ab".index(s)].add(term)
+    clashing = {frozenset((x, y)) for a, b in sides.values() for x in a for y in b if x != y}
+    terms = sorted(set().union(*(a | b for a, b in sides.values())))
+    assert len(terms) >= 4 and clashing
+    rules = [line for line in encoding.base.split("\n") if "busy(" in line or "crowded(" in line]
+    for size in range(len(terms) + 1):
+        for chosen in itertools.combinations(terms, size):
+            control = clingo.Control(["--warn=none"])
+            control.add("base", [], "\n".join(facts + rules + [f"occurs({h},t)." for h in chosen]))
+            control.ground([("base", [])])
+            expected = not any(frozenset(p) in clashing for p in itertools.combinations(chosen, 2))
+            assert control.solve().satisfiable == expected, chosen
+
+
+# ---------------------------------------------------------------- file names
+
+@pytest.mark.parametrize("name", ["plan(1).txt", "plan\nwith a newline.txt"])
+def test_a_plan_path_is_a_path_whatever_it_holds(tmp_path, name):
+    plan = tmp_path / name
+    plan.write_text("0.0: (generate gen) [1000]\n0.0: (refuel gen tank1) [10]\n")
+    assert run("validate", DOMAIN, P02, plan)[0] == 0
+
+
+def test_missing_and_empty_plan_paths_are_errors_naming_them():
+    refused(("validate", DOMAIN, P02, " "), "cannot read the plan", location="' ': error:")
+    refused(("validate", DOMAIN, P02, ""), "error: the name of the plan is empty")
+    refused(("check", "", P02), "error: the name of the domain is empty")
+    refused(("check", DOMAIN, ""), "error: the name of the problem is empty")
+
+
+def test_an_object_named_with_a_bracket_survives_its_printed_plan(tmp_path):
+    problem = edited(tmp_path, P02, "tank1 tank2 - tank", "tank]1 - tank")
+    problem.write_text(problem.read_text().replace("(available tank1)", "(available tank]1)")
+                       .replace("(available tank2)", "").replace("980", "990"))
+    plan = tmp_path / "plan.txt"
+    status, out, _ = run("plan", DOMAIN, problem, "-o", plan)
+    assert status == 0 and "(refuel gen tank]1)" in out
+    assert run("validate", DOMAIN, problem, plan)[0] == 0
+
+
+# ---------------------------------------------------------------- -o
+
+def test_with_no_plan_the_output_file_is_left_as_it_was_and_the_user_is_told(tmp_path):
+    plan = tmp_path / "plan.txt"
+    plan.write_text("an old plan\n")
+    status, _, err = run("plan", "--max-steps", 1, DOMAIN, P02, "-o", plan)
+    assert status == 1 and plan.read_text() == "an old plan\n"
+    assert f"nothing was written to {plan} (it keeps what it held before)" in err
+    fresh = tmp_path / "fresh.txt"
+    status, _, err = run("plan", "--max-steps", 1, DOMAIN, P02, "-o", fresh)
+    assert status == 1 and not fresh.exists() and "nothing was written" in err
+
+
+def test_a_plan_replaces_the_output_file_whole_and_keeps_its_permissions(tmp_path):
+    plan = tmp_path / "plan.txt"
+    plan.write_text("an old plan\n")
+    plan.chmod(0o640)
+    status, out, _ = run("plan", DOMAIN, P02, "-o", plan)
+    assert status == 0 and plan.read_text() == out
+    assert plan.stat().st_mode & 0o777 == 0o640
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["plan.txt"]     # no temporary left
+
+
+# ---------------------------------------------------------------- limits
+
+def _casplan(*args) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "casplan", *map(str, args)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+@pytest.fixture(scope="module")
+def two_thousand_tanks(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("tanks") / "tanks2000.pddl"
+    path.write_text(many_tanks(2000))
+    return path
+
+
+def test_the_time_limit_covers_reading_and_grounding(two_thousand_tanks):
+    started = time.perf_counter()
+    run_ = _casplan("plan", "--time-limit", 0.5, DOMAIN, two_thousand_tanks)
+    _, err = run_.communicate(timeout=60)
+    seconds = time.perf_counter() - started
+    assert run_.returncode == 1 and "casplan: time limit reached" in err, err
+    assert "Traceback" not in err and seconds < 5, (seconds, err)
+
+
+def test_the_memory_limit_ends_a_run_cleanly(two_thousand_tanks):
+    run_ = _casplan("plan", "--memory-limit", 80, DOMAIN, two_thousand_tanks)
+    _, err = run_.communicate(timeout=120)
+    assert run_.returncode == 1 and "casplan: memory limit of 80 MB reached" in err, err
+
+
+def test_ctrl_c_ends_a_run_inside_clingo_at_once(two_thousand_tanks):
+    run_ = _casplan("plan", DOMAIN, two_thousand_tanks)
+    time.sleep(3)
+    sent = time.perf_counter()
+    run_.send_signal(signal.SIGINT)
+    _, err = run_.communicate(timeout=30)
+    assert run_.returncode == 130 and err.endswith("casplan: interrupted\n"), err
+    assert time.perf_counter() - sent < 3
+
+
+@pytest.mark.slow
+def test_a_thousand_tanks_plan_ends_within_its_time_limit(tmp_path):
+    problem = tmp_path / "tanks1000.pddl"
+    problem.write_text(many_tanks(1000))
+    started = time.perf_counter()
+    done = subprocess.run([sys.executable, "-m", "casplan", "plan", "--time-limit", "10",
+                           DOMAIN, problem], capture_output=True, text=True, timeout=60)
+    assert done.returncode in (0, 1) and "Traceback" not in done.stderr
+    assert time.perf_counter() - started < 11 + 2        # the machine may be loaded
