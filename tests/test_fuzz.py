@@ -43,6 +43,12 @@ NUMBERS = ("1e400", "-1e400", "4.9e-324", "1e-999999999", "1e999999999", "0e9999
            "1.7976931348623157e308", "2.2250738585072014e-308", "1" * 5000, "0." + "0" * 400 + "1")
 
 
+# numbers in range that make a valid file odd: the validator and planner meet them
+VALUES = ("0", "-1", "1e-300", "1e-9", "0.0001", "1e6", "1e15", "1e300", "-1e300",
+          "1.7976931348623157e308", "0.333333333333333333333333", "1000000000000000000000")
+NUMERIC = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
+
+
 def _cases() -> dict[str, tuple[Path, Path, Path]]:
     with open(SHARED / "validation" / "cases.tsv", encoding="utf-8") as file:
         rows = {row["id"]: row for row in csv.DictReader(file, delimiter="\t")}
@@ -58,9 +64,12 @@ def mutated(draw, text: str) -> bytes:
     """``text`` after one to three token mutations, then perhaps random bytes or a cut."""
     tokens = TOKEN.findall(text)
     for _ in range(draw(st.integers(1, 3))):
-        kind = draw(st.sampled_from(("delete", "duplicate", "swap", "number", "name", "flood",
-                                     "paren")))
+        kind = draw(st.sampled_from(("delete", "duplicate", "swap", "number", "value", "value",
+                                     "name", "flood", "paren")))
         i = draw(st.integers(0, len(tokens) - 1)) if tokens else 0
+        numeric = [k for k, t in enumerate(tokens) if NUMERIC.fullmatch(t)]
+        if kind in ("number", "value") and numeric:
+            i = draw(st.sampled_from(numeric))      # most often a number of the file
         if not tokens:
             tokens = ["("]
         elif kind == "delete":
@@ -72,6 +81,8 @@ def mutated(draw, text: str) -> bytes:
             tokens[i], tokens[j] = tokens[j], tokens[i]
         elif kind == "number":
             tokens[i] = draw(st.sampled_from(NUMBERS))
+        elif kind == "value":
+            tokens[i] = draw(st.sampled_from(VALUES))
         elif kind == "name":
             length = draw(st.sampled_from((2, 64, 65, 1000, 1001, 100_000)))
             tokens[i] = draw(st.sampled_from(("x", "tank]1", "é", "?", "-", "#t"))) * length

@@ -5,6 +5,7 @@ violation. Exit status 0 valid, 1 invalid, 2 unusable input."""
 from __future__ import annotations
 
 import json
+import sys
 
 from . import positive_number
 
@@ -25,6 +26,7 @@ def configure(parser) -> None:
 
 def run(args) -> int:
     from ..errors import CasplanError
+    from ..pddl.reader import shown_path
     from ..task import load_task
     from ..validate import read_plan_file, validate
     try:
@@ -44,4 +46,6 @@ def run(args) -> int:
         print(json.dumps(data, indent=2))
     else:
         print(report.format(verbose=args.verbose))
+        if report.verdict == "error":       # status 2: the input is unusable, said on stderr
+            print(f"{shown_path(args.problem)}: error: {report.message}", file=sys.stderr)
     return {"valid": 0, "invalid": 1}.get(report.verdict, 2)

@@ -22,7 +22,7 @@ from ..errors import CasplanError, UnsupportedError, warn
 from ..task.expr import (ARITHMETIC, COMPARISONS, FUNCTIONS, MAX_EXPONENT, ONE, TRUE, Atom,
                          Compare, Condition, DurationVar, Equal, Expr, Fluent, Not,
                          Num, Op, Quantified, decimal, in_range, make_and,
-                         make_or, out_of_range, rough, simplify)
+                         make_or, numbers_of, out_of_range, rough, simplify)
 from .ast import (ActionSchema, AddEffect, ConditionalEffect, ConstraintSchema,
                   ContinuousEffect, DeleteEffect, Domain, DurationConstraint,
                   DurativeActionSchema, Effect, Metric, NumericEffect, Parameters,
@@ -112,6 +112,14 @@ def _check_exponent(exponent: Expr, node: Node) -> None:
     if isinstance(exponent, Num) and abs(exponent.value) > MAX_EXPONENT:
         raise _error(f"the exponent {rough(exponent.value)[:30]} is too large: casplan "
                      f"takes exponents from -{MAX_EXPONENT} to {MAX_EXPONENT}", node)
+
+
+def _check_constants(expr: Expr, node: Node) -> None:
+    """The constants ``expr`` folds to must be numbers casplan computes with:
+    (* 1e300 1e300) is no double."""
+    for n in numbers_of(simplify(expr)):
+        if not in_range(n):
+            raise _error(f"the value {rough(n)} of {_found(node)} is {out_of_range(n)}", node)
 
 
 def _is_number(sym: Sym) -> bool:
@@ -436,6 +444,7 @@ class _Body:
             raise _error(f"expected at least one argument for '{op}'", node)
         if op == "-" and len(args) == 1:
             return simplify(Op("neg", args)) if isinstance(args[0], Num) else Op("neg", args)
+        _check_constants(Op(op, args), node)
         return Op(op, args)
 
     # -- conditions

@@ -224,6 +224,15 @@ def fluents_of(expr: Expr) -> set[Fluent]:
     return out
 
 
+def numbers_of(expr: Expr) -> Iterator[Fraction]:
+    """The constants of ``expr``."""
+    if isinstance(expr, Num):
+        yield expr.value
+    elif isinstance(expr, Op):
+        for a in expr.args:
+            yield from numbers_of(a)
+
+
 def uses_duration(expr: Expr) -> bool:
     if isinstance(expr, DurationVar):
         return True

@@ -16,8 +16,8 @@ from ..pddl import ast
 from ..pddl.types import Types
 from . import model
 from .expr import (FALSE, TRUE, And, Atom, Compare, Condition, Equal, Fluent, Not, Num, Or,
-                   Quantified, compare_values, conjuncts, fluents_of, make_and, make_or, simplify,
-                   substitute)
+                   Quantified, compare_values, conjuncts, fluents_of, in_range, make_and, make_or,
+                   numbers_of, out_of_range, rough, simplify, substitute)
 
 Binding = dict[str, str]
 
@@ -74,7 +74,12 @@ class Grounder:
             g = Fluent(f.name, tuple(self._term(a, binding) for a in f.args))
             value = self.static_values.get(g)
             return Num(value) if value is not None else g
-        return simplify(substitute(e, fluent))
+        folded = simplify(substitute(e, fluent))
+        for n in numbers_of(folded):
+            if not in_range(n):
+                raise CasplanError(f"'{e}' is {rough(n)} with the values of the problem: "
+                                   f"{out_of_range(n)}", self.problem.file)
+        return folded
 
     def condition(self, c: Condition, binding: Binding) -> Condition:
         """Ground and simplify a condition (static atoms and constant comparisons folded)."""
