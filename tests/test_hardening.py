@@ -20,7 +20,7 @@ from casplan.cli import main
 from casplan.encode.facts import encode
 from casplan.task import load_task
 from casplan.task.expr import Num, Op, simplify
-from tests.corpus import BENCHMARKS
+from tests.corpus import BENCHMARKS, VALIDATION
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
 from many_tanks import problem as many_tanks  # noqa: E402
@@ -28,6 +28,7 @@ from many_tanks import problem as many_tanks  # noqa: E402
 GENERATOR = BENCHMARKS / "generator-linear"
 DOMAIN, P02 = GENERATOR / "domain.pddl", GENERATOR / "p02.pddl"
 LANDER = BENCHMARKS / "planetary-lander"
+SHARED_PLANS = VALIDATION / "plans"
 
 
 def run(*args, limit: float = 30) -> tuple[int, str, str]:
@@ -77,7 +78,7 @@ def test_a_bare_undeclared_function_name_in_init_is_declared_with_a_warning(tmp_
     ("(= (fuelLevel gen)  980)", "(= (fuelLevel gen)  1e-999999999)", "is too small"),
     ("(= (fuelLevel gen)  980)", "(= (fuelLevel gen)  1e999999999)", "is too large"),
     ("(= (capacity gen)  1000)", "(= (capacity gen) (* 1e300 1e300))",
-     "the value about 1e600 is too large"),
+     "the value about 1e600 of '(* 1e300 1e300)' is too large"),
     ("(= (capacity gen)  1000)", "(= (capacity gen) (^ 3 1000000000))",
      "the exponent 1000000000 is too large: casplan takes exponents from -1000 to 1000"),
 ])
@@ -193,6 +194,47 @@ def test_the_sides_of_resources_forbid_exactly_the_interfering_pairs(folder, pro
             control.ground([("base", [])])
             expected = not any(frozenset(p) in clashing for p in itertools.combinations(chosen, 2))
             assert control.solve().satisfiable == expected, chosen
+
+
+# ---------------------------------------------------------------- found by the fuzzer
+
+def test_an_empty_list_as_an_effect_atom_is_an_error(tmp_path):
+    domain = edited(tmp_path, BENCHMARKS / "sleeping-beauty" / "domain.pddl",
+                    "(not (alarmdisabled))", "(not ())")
+    refused(("check", domain, BENCHMARKS / "sleeping-beauty" / "p01.pddl"),
+            "expected an atom '(p ...)', found '()'", location=f"{domain}:")
+
+
+@pytest.mark.parametrize("old, new", [("(= a 0)", "(= a -1e300)"),
+                                      ("(= a 0)", "(= a 1.7976931348623157e308)")])
+def test_huge_values_in_range_reach_the_numerical_method_without_a_crash(tmp_path, old, new):
+    """The numerical method once wrote inf into the Python it generates, and
+    converted nan and too large rationals to floats and back."""
+    car = BENCHMARKS / "car-linear"
+    problem = edited(tmp_path, car / "p01.pddl", old, new)
+    status, _, err = run("plan", "--time-limit", 10, "--max-steps", 3, car / "domain.pddl",
+                         problem)
+    assert status == 1 and "Traceback" not in err
+
+
+def test_a_validation_that_reads_a_value_nowhere_given_names_the_problem(tmp_path):
+    tank = BENCHMARKS / "tank-typed"
+    problem = edited(tmp_path, tank / "p01.pddl", "(= (sqrtvolinit tank1) 10)", "(= (tank1) 10)")
+    plan = SHARED_PLANS / "tank-typed" / "p01.upstream.plan"
+    err = refused(("validate", tank / "domain.pddl", problem, plan),
+                  location=f"{problem}: error: the fluent (sqrtvolinit tank1) is read at time 0")
+    assert "but has no value" in err
+
+
+@pytest.mark.slow
+def test_a_flow_that_blows_up_in_finite_time_is_given_up(tmp_path):
+    """car-nyx with a thousand times the acceleration: the wind resistance
+    v' = -0.1 (v - 50)^2 on v < 50 reaches minus infinity at t = 0.2."""
+    car = BENCHMARKS / "car-nyx"
+    domain = edited(tmp_path, car / "domain.pddl", "(increase (a) 1))", "(increase (a) 1e6))")
+    status, out, _ = run("validate", domain, car / "p01.pddl",
+                         SHARED_PLANS / "car-nyx" / "p01.upstream.plan", limit=60)
+    assert status == 1 and "Plan invalid" in out
 
 
 # ---------------------------------------------------------------- file names

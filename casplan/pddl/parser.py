@@ -373,6 +373,8 @@ class _Body:
         return tuple(self.term(a, env) for a in args)
 
     def atom(self, node: SList, env: Mapping[str, str]) -> Atom:
+        if not len(node):
+            raise _error("expected an atom '(p ...)', found '()'", node)
         name = self.resolve("predicate", self.predicates, _sym(node[0], "a predicate name"))
         return Atom(name, self._arguments("predicate", name, node, env, self.predicates))
 
@@ -947,8 +949,6 @@ def _init_literal(node: Node, body: _Body) -> AddEffect | DeleteEffect | Numeric
         value = simplify(body.expr(node[2], {}))
         if not isinstance(value, Num):
             raise _error(f"expected a number, found {_found(node[2])}", node[2])
-        if not in_range(value.value):
-            raise _error(f"the value {rough(value.value)} is {out_of_range(value.value)}", node[2])
         return NumericEffect("assign", body.fluent(node[1], {}), value)
     if head == "not":
         _check_args(node, "not", 1)

@@ -27,12 +27,14 @@ import math
 from fractions import Fraction
 from operator import mul
 
-from ..task.expr import apply_float
+from ..task.expr import apply_float, as_float
 from . import polynomial as P
 from .polynomial import Poly
 from .system import EQ, LE
 
 TOLERANCE = 1e-9
+# the generated functions write constants with repr(), which gives inf and nan
+_CONSTANTS = {"inf": math.inf, "nan": math.nan}
 ITERATIONS = 60
 
 
@@ -118,6 +120,8 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
     env = x + [0.0] * len(order)
     evaluate(env, no_margins)             # fills in the defined variables
     names = free + [x for x, _ in order]
+    if not all(map(math.isfinite, env)):
+        return None
     return {name: Fraction(value) for name, value in zip(names, env)}
 
 
@@ -157,15 +161,15 @@ def _margins(rest: list[tuple[Poly, str]], margin: float) -> list[float]:
     for p, op in rest:
         k, lead = key(p)
         keys.append((k, lead))
-        bound = float(-p.get(P.ONE, 0) / lead)      # p op 0 as expression op' bound
+        bound = as_float(-p.get(P.ONE, 0) / lead)      # p op 0 as expression op' bound
         if op == EQ or (op == LE) == (lead < 0):     # expression >= bound
             low[k] = max(low.get(k, -math.inf), bound)
         if op == EQ or (op == LE) == (lead > 0):     # expression <= bound
             high[k] = min(high.get(k, math.inf), bound)
     out = []
     for (p, op), (k, lead) in zip(rest, keys):
-        room = max(0.0, high.get(k, math.inf) - low.get(k, -math.inf)) * abs(float(lead))
-        out.append(min(margin * max(1.0, abs(float(p.get(P.ONE, 0)))), room / 4))
+        room = max(0.0, high.get(k, math.inf) - low.get(k, -math.inf)) * abs(as_float(lead))
+        out.append(min(margin * max(1.0, abs(as_float(p.get(P.ONE, 0)))), room / 4))
     return out
 
 
@@ -184,8 +188,9 @@ def _fenced(rest: list[tuple[Poly, str]], free: list[str], x: list[float]):
         if op == EQ or P.degree(p) > 1 or not P.variables(p) <= position.keys():
             continue
         sign = -1.0 if op == LE else 1.0          # a . x + c >= 0
-        a = sorted((position[mono[0][0]], sign * float(c)) for mono, c in p.items() if mono and c)
-        c = sign * float(p.get(P.ONE, 0))
+        a = sorted((position[mono[0][0]], sign * as_float(c)) for mono, c in p.items()
+                   if mono and c)
+        c = sign * as_float(p.get(P.ONE, 0))
         if not a or sum(u * x[j] for j, u in a) + c < 0:
             continue
         lines += [f"        g = {' + '.join(f'{u!r} * x[{j}]' for j, u in a)} + {c!r}",
@@ -196,7 +201,7 @@ def _fenced(rest: list[tuple[Poly, str]], free: list[str], x: list[float]):
     if len(lines) == 3:
         return None
     lines += ["        if not crossed:", "            break", "    return x"]
-    namespace: dict = {}
+    namespace = dict(_CONSTANTS)
     exec("\n".join(lines), namespace)
     return namespace["project"]
 
@@ -233,7 +238,7 @@ def _expression(p: Poly, index: dict[str, int]) -> str:
     """Python source of ``p``'s value over the point ``e``."""
     terms = []
     for mono, c in p.items():
-        factors = [repr(float(c))] + [f"e[{index[x]}]" + (f"**{n}" if n > 1 else "") for x, n in mono]
+        factors = [repr(as_float(c))] + [f"e[{index[x]}]" + (f"**{n}" if n > 1 else "") for x, n in mono]
         terms.append("*".join(factors))
     if len(terms) > 200:            # a long chain of + nests too deep for the compiler
         return "sum((" + ", ".join(terms) + ",))"
@@ -276,7 +281,7 @@ def _compile_residuals(definitions: list[tuple[int, str]], checks: list[tuple[st
         out.append(f"v{k}" if op == EQ else f"max(0.0, v{k} + m[{k}])" if op == LE
                    else f"min(0.0, v{k} - m[{k}])")
     lines.append(f"    return [{', '.join(out)}]")
-    namespace = {"apply_float": apply_float, "sqrt": math.sqrt}
+    namespace = {**_CONSTANTS, "apply_float": apply_float, "sqrt": math.sqrt}
     exec("\n".join(lines), namespace)
     return namespace["residuals"]
 

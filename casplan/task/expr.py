@@ -122,6 +122,15 @@ def out_of_range(value: Fraction | float) -> str:
     return "too small: casplan takes magnitudes from 2.2e-308 (a double's) and 0"
 
 
+def as_float(value: Fraction) -> float:
+    """The double nearest ``value``, infinite beyond the range of doubles (a
+    product of numbers in range can leave it) as IEEE arithmetic has it."""
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf if value > 0 else -math.inf
+
+
 def rough(value: Fraction) -> str:
     """``value`` for a message, also where a double cannot hold it."""
     if in_range(value):
@@ -182,7 +191,7 @@ def _apply_exact(op: str, args: list[Fraction]) -> Fraction | None:
 def evaluate(expr: Expr, values: Mapping[Fluent, float], duration: float | None = None) -> float:
     """Float value of a ground expression; KeyError names an undefined fluent."""
     if isinstance(expr, Num):
-        return float(expr.value)
+        return as_float(expr.value)
     if isinstance(expr, Fluent):
         return values[expr]
     if isinstance(expr, DurationVar):
@@ -195,7 +204,7 @@ def evaluate(expr: Expr, values: Mapping[Fluent, float], duration: float | None 
 def compile_expr(expr: Expr, index: Mapping[Fluent, int]) -> Callable:
     """A fast float evaluator ``f(values_list, duration)`` for repeated simulation."""
     if isinstance(expr, Num):
-        v = float(expr.value)
+        v = as_float(expr.value)
         return lambda xs, d=None: v
     if isinstance(expr, Fluent):
         i = index[expr]

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from typing import Callable, Mapping
 
-from ..task.expr import (And, Atom, Compare, Condition, Expr, Fluent, Not, Num, Op, Or,
+from ..task.expr import (And, Atom, Compare, Condition, Expr, Fluent, Not, Op, Or,
                          apply_float, compare_values, evaluate)
 
 SLACK = 1e-4
@@ -39,8 +39,6 @@ def value(expr: Expr, values: Mapping[Fluent, float], duration: float | None = N
 def _ieee_value(expr: Expr, values, duration) -> float:
     """Slow path of ``value`` once a float operation raised: redo it node by node
     with IEEE results (x/0 = inf, sqrt(-1) = nan) instead of exceptions."""
-    if isinstance(expr, Num):       # an exact constant beyond a double's range
-        return math.copysign(math.inf, expr.value)
     if not isinstance(expr, Op):
         return value(expr, values, duration)
     args = [_ieee_value(a, values, duration) for a in expr.args]

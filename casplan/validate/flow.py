@@ -24,13 +24,18 @@ import math
 from fractions import Fraction
 from typing import Callable, Mapping
 
-from ..task.expr import DurationVar, Expr, Fluent, Num, Op, compile_expr, fluents_of
+from ..task.expr import DurationVar, Expr, Fluent, Num, Op, as_float, compile_expr, fluents_of
 from ..limits import checkpoint
 from .conditions import value
 from .poly import Poly, ZERO_POLY
 
 TOLERANCE = 1e-10
-MAX_STEPS = 200_000
+MAX_STEPS = 50_000         # attempted steps of one flow, which bound its time
+# steps below 1e-12 are taken whatever their error, to get past a kink (sqrt of
+# a volume reaching 0); after this many the flow is taken to have blown up
+# (x' = -x^2 reaches infinity in finite time, with ever smaller steps): no
+# values beyond
+MAX_FORCED = 100
 SAMPLES = 256           # conditions are sampled at least this often over an interval
 
 
@@ -111,7 +116,7 @@ class Flow:
         self._steps = [(0.0, [self.start[f] for f in order])]
         self._times = [0.0]
         self._cache: dict[float, list[float]] = {}
-        self._state = (0.0, min(self.horizon, 1e-3), 0)     # time, step size, attempts
+        self._state = (0.0, min(self.horizon, 1e-3), 0, 0)  # time, step size, attempts, forced
         self._done = False
 
     def _integrate_to(self, until: float) -> None:
@@ -119,7 +124,7 @@ class Flow:
         integration over the whole horizon, whatever ``until`` is."""
         if self._done or self._times[-1] >= until:
             return
-        t, h, count = self._state
+        t, h, count, forced = self._state
         x = self._steps[-1][1]
         blown = False
         while t < min(until, self.horizon) and count < MAX_STEPS:
@@ -134,12 +139,13 @@ class Flow:
                 x = new
                 self._steps.append((t, x))
                 self._times.append(t)
-                if math.isnan(err) or any(math.isnan(v) for v in x):
+                forced += err > TOLERANCE * scale * max(h, 1e-12)
+                if math.isnan(err) or any(math.isnan(v) for v in x) or forced > MAX_FORCED:
                     blown = True
                     break
             factor = 0.9 * (TOLERANCE * scale * max(h, 1e-12) / err) ** 0.2 if err > 0 else 4.0
             h *= min(4.0, max(0.1, factor))
-        self._state = (t, h, count)
+        self._state = (t, h, count, forced)
         if t >= self.horizon or blown or count >= MAX_STEPS:
             self._done = True
             if t < self.horizon:                  # blew up or too stiff: no values beyond
@@ -198,7 +204,7 @@ def to_poly(expr: Expr, polys: Mapping[Fluent, Poly], constants: Mapping[Fluent,
     """``expr`` as a polynomial in time, fluents in ``polys`` being the changing
     ones and others read from ``constants``; None if it is not a polynomial."""
     if isinstance(expr, Num):
-        return Poly.of(float(expr.value))
+        return Poly.of(as_float(expr.value))
     if isinstance(expr, Fluent):
         if expr in polys:
             return polys[expr]
