@@ -83,6 +83,8 @@ def main(argv: list[str] | None = None) -> int:
         # is still buffered goes nowhere, and Python says nothing at exit
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
+    finally:
+        limits.start()          # a command's limits end with it (main may run again)
 
 
 def entry() -> None:

@@ -24,8 +24,8 @@ import math
 from fractions import Fraction
 from typing import Callable, Mapping
 
-from ..task.expr import DurationVar, Expr, Fluent, Num, Op, as_float, compile_expr, fluents_of
 from ..limits import checkpoint
+from ..task.expr import DurationVar, Expr, Fluent, Num, Op, as_float, compile_expr, fluents_of
 from .conditions import value
 from .poly import Poly, ZERO_POLY
 
