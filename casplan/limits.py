@@ -21,7 +21,6 @@ POLL = 0.05          # seconds between the watcher's looks at the clock and the 
 _deadline: float | None = None
 _memory: int | None = None             # bytes
 began: float | None = None             # perf_counter at the start of the process, if known
-temporary: set[str] = set()            # files to remove if the process is ended
 
 
 class LimitReached(Exception):
@@ -72,12 +71,6 @@ def _watcher() -> None:
 
 def end(reason: str, status: int) -> None:
     """End the process now, saying why (what is still buffered for stdout is
-    dropped, so that no part of a plan is printed); a plan file being written
-    is removed."""
-    for path in list(temporary):
-        try:
-            os.unlink(path)
-        except OSError:
-            pass
+    dropped, so that no part of a plan is printed)."""
     os.write(2, f"casplan: {reason}\n".encode())
     os._exit(status)

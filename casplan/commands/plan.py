@@ -11,6 +11,8 @@ import os
 import sys
 import time
 
+from ..errors import CasplanError
+from ..task.expr import format_number
 from . import check_output, positive_int, positive_number
 
 HELP = "find a validated plan for DOMAIN and PROBLEM"
@@ -19,7 +21,14 @@ HELP = "find a validated plan for DOMAIN and PROBLEM"
 def configure(parser) -> None:
     parser.add_argument("domain", help="PDDL+ domain file")
     parser.add_argument("problem", help="PDDL+ problem file")
+    parser.add_argument("planfile", nargs="?", metavar="PLANFILE",
+                        help="write the plan to this file, as -o does (the IPC's way of calling "
+                             "a planner)")
     parser.add_argument("-o", "--output", metavar="PLAN", help="also write the plan to this file")
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="no progress or metric lines on stderr (errors and warnings still go there)")
+    parser.add_argument("--plot", metavar="FILE",
+                        help="also draw the plan to FILE (.png or .svg; needs casplan[plot])")
     bound = parser.add_mutually_exclusive_group()
     bound.add_argument("--steps", type=positive_int, metavar="K",
                        help="fixed mode: one horizon of K steps (plans of up to K steps)")
@@ -44,6 +53,14 @@ def configure(parser) -> None:
                              "are at least T apart (default 0.01)")
     parser.add_argument("--no-symmetry", action="store_true",
                         help="do not order interchangeable objects")
+    parser.add_argument("--optimise", "--optimize", action="store_true",
+                        help="after the first plan, search for plans with a better metric (by at "
+                             "least the tolerance; total-time where the problem has no metric) "
+                             "until none is left within the bound or the time limit; each one "
+                             "found is reported on stderr and written to -o at once")
+    parser.add_argument("--threads", type=positive_int, default=1, metavar="N",
+                        help="clingo's solver threads, each with its own search configuration "
+                             "(default 1)")
     parser.add_argument("--stats", action="store_true", help="sizes and times of every stage on stderr")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
 
@@ -53,8 +70,16 @@ def run(args) -> int:
     from ..planner import DEFAULT_VARIANT, PlannerOptions, plan
     from ..task import load_task
     limits.start(args.time_limit, args.memory_limit)
-    if args.output:
-        check_output(args.output, (args.domain, args.problem))
+    if args.planfile is not None:
+        if args.output is not None:
+            raise CasplanError("the plan file is given twice (PLANFILE and -o): give one")
+        args.output = args.planfile
+    for path in (args.output, args.plot):
+        if path:
+            check_output(path, (args.domain, args.problem))
+    if args.plot:
+        from ..plot.figure import check_format
+        check_format(args.plot)
     started = time.perf_counter()
     task = load_task(args.domain, args.problem)
     loaded = time.perf_counter() - started
@@ -64,29 +89,56 @@ def run(args) -> int:
     options = PlannerOptions(variant=args.encoding or DEFAULT_VARIANT, solver=args.solver,
                              steps=args.steps, max_steps=args.max_steps, step=args.step,
                              time_limit=left, tolerance=args.tolerance,
-                             symmetry=not args.no_symmetry, statistics=args.stats or args.json)
+                             symmetry=not args.no_symmetry, statistics=args.stats or args.json,
+                             optimise=args.optimise, threads=args.threads)
 
     def progress(p) -> None:
+        if args.quiet:
+            return
         print(f"casplan: {p.steps} steps: ground {p.ground_time:.3f} s, solve "
               f"{p.solve_time:.3f} s: {p.outcome}", file=sys.stderr)
         if args.stats:
             print("casplan:   " + ", ".join(f"{k} {v}" for k, v in p.stats.items()), file=sys.stderr)
 
-    result = plan(task, options, progress)
+    improvements = []
+
+    def improved(found) -> None:
+        """Anytime output: each better plan on stderr, and in the -o file at once."""
+        happenings = sum(1 if s.duration is None else 2 for s in found.plan.steps)
+        elapsed = time.perf_counter() - started
+        improvements.append({"time": elapsed, "metric": float(found.metric), "happenings": happenings})
+        if not args.quiet:
+            print(f"casplan: plan with metric {format_number(found.metric)} ({found.objective}), "
+                  f"{happenings} happenings, after {elapsed:.2f} s", file=sys.stderr)
+        if args.output:
+            failure = _write(args.output, printed(task, found.plan, args.tolerance))
+            if failure:
+                raise failure
+
+    result = plan(task, options, progress, improved if args.optimise else None)
     text = None
     if result.plan is not None:
         text = printed(task, result.plan, args.tolerance)
-    total = time.perf_counter() - started
+        if result.metric is not None and not args.quiet:
+            print(f"casplan: metric {format_number(result.metric)} ({result.objective})"
+                  + (f": {result.optimality}" if result.optimality else ""), file=sys.stderr)
+    times = {"parse+ground": loaded, **result.times, "total": time.perf_counter() - started}
     if args.stats:
-        times = {"parse+ground": loaded, **result.times, "total": total}
         print("casplan: times " + ", ".join(f"{k} {v:.4f} s" for k, v in times.items()),
               file=sys.stderr)
         for line in _flow_report(result):
             print("casplan: " + line, file=sys.stderr)
-    failure = _write(args.output, text) if args.output and text is not None else None
+    failure = _write(args.output, text) if args.output and text is not None \
+        and not args.optimise else None
     if args.json:
         import json
-        print(json.dumps(_as_json(result, text, loaded, total), indent=2))
+        from ..result_json import plan_result
+        print(json.dumps(plan_result(result, task, text,
+                                     {"domain": args.domain, "problem": args.problem},
+                                     # the one place the semantics is read: --semantics
+                                     # where the command has it, VAL's otherwise
+                                     semantics=getattr(args, "semantics", "val"),
+                                     times=times, improvements=improvements), indent=2))
     elif text is not None:
         sys.stdout.write(text)
     else:
@@ -97,53 +149,48 @@ def run(args) -> int:
               file=sys.stderr)
     if failure:
         raise failure
+    if args.plot and text is not None:
+        from ..validate import read_plan
+        from .plot import draw
+        draw(task, read_plan(text, task), args.tolerance, args.plot)
     return 0 if text is not None else 1
 
 
 def _write(path: str, text: str):
-    """Write the plan to ``path`` before stdout (whose reader may be gone): to a
-    temporary file in the same directory, then renamed over ``path``, so that
-    ``path`` holds either its old contents or the whole plan, even if the
-    process is killed (a path that is not a regular file, /dev/stdout, is
-    written directly). A failure (the disk full, the directory gone since the
-    check) is returned, to be raised once the plan is on stdout, so that the
-    plan is not lost."""
+    """Write the plan to ``path`` before stdout (whose reader may be gone); a
+    failure (the disk full, the directory gone since the check) is returned, to
+    be raised once the plan is on stdout, so that the plan is not lost. A
+    regular file (or a new one) is written through a file beside it that then
+    replaces it whole, so that it never holds half a plan, even when the process
+    is killed; anything else (a device, a pipe) is written as it is."""
+    import stat
+    import tempfile
     from ..errors import CasplanError
-    target = os.path.realpath(path)             # through a link, as open() would write
+    target = os.path.realpath(path)     # a symbolic link stays one
     try:
-        if os.path.exists(target) and not os.path.isfile(target):
+        try:
+            mode = os.stat(target).st_mode
+        except FileNotFoundError:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = stat.S_IFREG | (0o666 & ~umask)
+        if not stat.S_ISREG(mode):
             with open(target, "w", encoding="utf-8") as file:
                 file.write(text)
-        else:
-            _replace(target, text)
+            return None
+        handle, temporary = tempfile.mkstemp(prefix=".casplan-", suffix=".plan",
+                                             dir=os.path.dirname(target))
+        try:
+            with os.fdopen(handle, "w", encoding="utf-8") as file:
+                file.write(text)
+            os.chmod(temporary, stat.S_IMODE(mode))   # as the file it replaces, or a new one
+            os.replace(temporary, target)
+        except BaseException:
+            os.unlink(temporary)
+            raise
     except OSError as error:
         return CasplanError(f"cannot write the plan: {error.strerror or error}", path)
     return None
-
-
-def _replace(target: str, text: str) -> None:
-    """Write ``text`` to a new file beside ``target`` and rename it to ``target``,
-    with the permissions of the file it replaces (or those of a new file)."""
-    import tempfile
-    from .. import limits
-    folder, name = os.path.split(target)
-    descriptor, temporary = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
-    limits.temporary.add(temporary)
-    try:
-        with open(descriptor, "w", encoding="utf-8") as file:
-            file.write(text)
-        if os.path.exists(target):
-            mode = os.stat(target).st_mode & 0o7777
-        else:
-            umask = os.umask(0)
-            os.umask(umask)
-            mode = 0o666 & ~umask
-        os.chmod(temporary, mode)
-        os.replace(temporary, target)
-    finally:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        limits.temporary.discard(temporary)
 
 
 def _flow_report(result) -> list[str]:
@@ -176,7 +223,6 @@ def printed(task, found, tolerance: float) -> str:
     """The plan text, with enough digits that the text itself is valid
     (``found`` is: the planner validated it; a text that reads back as
     exactly ``found`` needs no second validation)."""
-    from ..errors import CasplanError
     from ..planner import format_plan
     from ..validate import read_plan, validate
     for text in (format_plan(found), found.format(12)):
@@ -188,17 +234,3 @@ def printed(task, found, tolerance: float) -> str:
 
 def _steps(plan) -> list[tuple]:
     return [(s.time, s.name, s.duration) for s in plan.steps]
-
-
-def _as_json(result, text, loaded: float, total: float) -> dict:
-    steps = None
-    if result.plan is not None:
-        steps = [{"time": float(s.time), "action": s.name,
-                  "duration": None if s.duration is None else float(s.duration)}
-                 for s in sorted(result.plan.steps, key=lambda s: s.time)]
-    return {"status": result.status, "message": result.message, "steps": result.steps,
-            "plan": steps, "text": text, "flows": result.flows, "contributions": result.parts,
-            "refinements": result.refinements, "left_out_statements": result.left_out,
-            "progress": [{"steps": p.steps, "outcome": p.outcome, "ground": p.ground_time,
-                          "solve": p.solve_time, **p.stats} for p in result.progress],
-            "times": {"parse+ground": loaded, **result.times, "total": total}}
