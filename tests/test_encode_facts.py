@@ -60,6 +60,7 @@ def test_facts_describe_the_generator():
     for fact in ("durative(generate(gen)).", "init_value(fuellevel(gen),960,1).",
                  "rate(generate(gen),fuellevel(gen),-1,1).", "rate(refuel(gen,tank2),fuellevel(gen),2,1).",
                  "add(end(generate(gen)),generator_ran).", "del(start(refuel(gen,tank1)),available(tank1)).",
+                 "mutex(end(refuel(gen,tank1)),start(refuel(gen,tank2))).",
                  "precedes(tank1,tank2).", "precedes(tank2,tank3)."):
         assert fact in facts
     # over all (< fuel 1000) is required exactly, with the margin for the strict <

@@ -17,6 +17,7 @@ import pytest
 
 from casplan import limits
 from casplan.cli import main
+from casplan.encode import interference
 from casplan.encode.facts import encode
 from casplan.task import load_task
 from casplan.task.expr import Num, Op, simplify
@@ -164,16 +165,19 @@ def test_interference_is_linear_in_the_tanks(tmp_path):
     problem.write_text(many_tanks(1000))
     encoding = encode(load_task(DOMAIN, problem))
     happenings = encoding.facts.count("durative(") * 2
-    interference = sum(encoding.facts.count(f"\n{name}(") for name in ("side", "both"))
-    assert happenings > 2000 and interference < 10 * happenings
+    facts = sum(encoding.facts.count(f"\n{name}(") for name in ("mutex", "side", "both"))
+    assert happenings > 2000 and facts < 10 * happenings
 
 
 @pytest.mark.parametrize("folder, problem", [("generator-linear", "p02"),
                                              ("car-linear", "p01"), ("solar-rover", "p01")])
-def test_the_sides_of_resources_forbid_exactly_the_interfering_pairs(folder, problem):
-    """base.lp's rules on the sides of each resource, solved with clingo for
-    every set of the happenings that have any, allow a set exactly when no two
-    of its members are on opposite sides of one resource (both(R,H): on both)."""
+def test_the_sides_of_resources_forbid_exactly_the_interfering_pairs(folder, problem,
+                                                                     monkeypatch):
+    """base.lp's rules on the sides of each resource (here every resource, as
+    if each had many happenings), solved with clingo for every set of the
+    happenings that have any, allow a set exactly when no two of its members
+    are on opposite sides of one resource (both(R,H): on both)."""
+    monkeypatch.setattr(interference, "MAX_PAIRS", 0)
     folder = BENCHMARKS / folder
     encoding = encode(load_task(folder / "domain.pddl", folder / f"{problem}.pddl"))
     facts = [line for line in encoding.facts.split("\n") if line.startswith(("side(", "both("))]

@@ -182,9 +182,11 @@ planned(t) :- occurs(til(K),t).
 % least a separation apart, so that VAL sees them as distinct (its mutex rule)
 :- occurs(E,t), event(E), planned(t).
 &sum{ tend(t); -tstart(t) } >= P/Q :- planned(t), separation(P,Q), t > 0.
-% happenings in one step must not interfere: on each resource R (an atom or a
-% fluent, encode/interference.py), no two of them with one on side a and the
-% other on side b; both(R,H) puts H on both sides
+% happenings in one step must not interfere (encode/interference.py): no two
+% that are mutex, and on each resource R (an atom or a fluent) with many
+% happenings, no two of them with one on side a and the other on side b;
+% both(R,H) puts H on both sides
+:- occurs(H1,t), occurs(H2,t), mutex(H1,H2).
 busy(R,S,t) :- occurs(H,t), side(R,H,S).
 busy(R,a,t) :- occurs(H,t), both(R,H).
 busy(R,b,t) :- occurs(H,t), both(R,H).

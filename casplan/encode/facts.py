@@ -18,7 +18,7 @@ from ..task.model import DurativeAction, Effect, Task
 from .cascades import refiring
 from .conditions import ConditionFacts, Linear
 from .flows import MAX_COPIES, FlowModel, encode_flows
-from .interference import resource_facts
+from .interference import interference_facts
 from .names import INT_LIMIT, Names, rational
 from .overlap import overlapping
 from .specialise import defined_names, parts, specialised
@@ -241,7 +241,7 @@ class _FactWriter:
         self.current = None
 
         out.append("% happenings that interfere")
-        out.extend(resource_facts(happenings))
+        out.extend(interference_facts(happenings))
         ordered = self.options.symmetry and self.symmetry(mentions)
         if self.options.variant == "heur":
             out.append("% happenings every plan needs, applicable initially")

@@ -7,9 +7,9 @@ an atom the other reads, or one changes a fluent the other reads or changes.
 Each of these is a clash on one resource (an atom or a fluent) between a
 happening on its side ``a`` and another on its side ``b``: adders against
 deleters, changers against readers, writers against writers and readers. The
-clashes are given as the sides of each resource, which base.lp turns into
-constraints of a size linear in the sides, instead of all pairs (a thousand
-tanks that refuel one generator are half a million pairs).
+clashes on a resource with many happenings are given as its sides, which
+base.lp turns into constraints of a size linear in the sides, instead of all
+pairs (a thousand tanks that refuel one generator are half a million pairs).
 """
 from __future__ import annotations
 
@@ -17,6 +17,8 @@ from collections import defaultdict
 
 from ..limits import checkpoint
 from ..task.expr import atoms_of, comparisons_of, fluents_of
+
+MAX_PAIRS = 256         # a resource with more clashing pairs is given by its sides
 
 
 def resources(happenings: dict[str, tuple]) -> list[tuple[frozenset[str], frozenset[str]]]:
@@ -52,11 +54,20 @@ def resources(happenings: dict[str, tuple]) -> list[tuple[frozenset[str], frozen
     return sorted(found, key=lambda ab: (sorted(ab[0]), sorted(ab[1])))
 
 
-def resource_facts(happenings: dict[str, tuple]) -> list[str]:
-    """``side(R,H,a)``, ``side(R,H,b)`` and ``both(R,H)`` (H on both sides) for
-    the resources of ``resources``, numbered R = 0, 1, ..."""
-    out = []
-    for r, (a, b) in enumerate(resources(happenings)):
+def interference_facts(happenings: dict[str, tuple]) -> list[str]:
+    """``mutex(H1,H2)`` for each pair of happenings that clash on a resource of
+    ``resources`` with few pairs (a binary constraint propagates best), then
+    ``side(R,H,a)``, ``side(R,H,b)`` and ``both(R,H)`` (H on both sides) for the
+    resources with more, numbered R = 0, 1, ..."""
+    pairs: set[tuple[str, str]] = set()
+    sides = []
+    for a, b in resources(happenings):
+        if len(a) * len(b) > MAX_PAIRS:
+            sides.append((a, b))
+        else:
+            pairs.update((min(x, y), max(x, y)) for x in a for y in b if x != y)
+    out = [f"mutex({x},{y})." for x, y in sorted(pairs)]
+    for r, (a, b) in enumerate(sides):
         out.extend(f"both({r},{h})." for h in sorted(a & b))
         out.extend(f"side({r},{h},a)." for h in sorted(a - b))
         out.extend(f"side({r},{h},b)." for h in sorted(b - a))
