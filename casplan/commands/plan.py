@@ -7,6 +7,7 @@ stderr. Exit status: 0 plan found, 1 no plan within the bound or the time
 limit, 2 bad or unsupported input."""
 from __future__ import annotations
 
+import os
 import sys
 import time
 
@@ -36,7 +37,11 @@ def configure(parser) -> None:
     parser.add_argument("--step", type=positive_int, default=1, metavar="S",
                         help="horizon increment in cumulative mode (default 1)")
     parser.add_argument("--time-limit", type=positive_number, metavar="SECONDS",
-                        help="give up after this long")
+                        help="give up after this long (reading, grounding, encoding, solving "
+                             "and validating included)")
+    parser.add_argument("--memory-limit", type=positive_number, metavar="MB",
+                        help="give up once the process has used this much memory (default: "
+                             "no limit)")
     parser.add_argument("--encoding", choices=("basic", "heur", "estim"), default=None,
                         help="encoding variant (default: the fastest measured, see bench/RESULTS.md)")
     parser.add_argument("--solver", choices=("lpx", "ezcsp"), default="lpx",
@@ -66,8 +71,10 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
+    from .. import limits
     from ..planner import DEFAULT_VARIANT, PlannerOptions, plan
     from ..task import load_task
+    limits.start(args.time_limit, args.memory_limit)
     if args.planfile is not None:
         if args.output is not None:
             raise CasplanError("the plan file is given twice (PLANFILE and -o): give one")
@@ -81,9 +88,12 @@ def run(args) -> int:
     started = time.perf_counter()
     task = load_task(args.domain, args.problem)
     loaded = time.perf_counter() - started
+    left = limits.remaining()
+    if left == 0:
+        raise limits.LimitReached("time limit reached")
     options = PlannerOptions(variant=args.encoding or DEFAULT_VARIANT, solver=args.solver,
                              steps=args.steps, max_steps=args.max_steps, step=args.step,
-                             time_limit=args.time_limit, tolerance=args.tolerance,
+                             time_limit=left, tolerance=args.tolerance,
                              symmetry=not args.no_symmetry, statistics=args.stats or args.json,
                              optimise=args.optimise, threads=args.threads,
                              semantics=args.semantics)
@@ -139,6 +149,10 @@ def run(args) -> int:
         sys.stdout.write(text)
     else:
         print(f"casplan: {result.message}", file=sys.stderr)
+    if args.output and text is None:
+        print(f"casplan: no plan, so nothing was written to {args.output}"
+              + (" (it keeps what it held before)" if os.path.exists(args.output) else ""),
+              file=sys.stderr)
     if failure:
         raise failure
     if args.plot and text is not None:
@@ -157,7 +171,6 @@ def _write(path: str, text: str):
     regular file (or a new one) is written through a file beside it that then
     replaces it whole, so that it never holds half a plan, even when the process
     is killed; anything else (a device, a pipe) is written as it is."""
-    import os
     import stat
     import tempfile
     from ..errors import CasplanError
