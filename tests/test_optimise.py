@@ -118,9 +118,12 @@ def test_bench_reports_the_first_and_the_optimised_metric(tmp_path):
     folder.mkdir()
     shutil.copy(DOMAIN, folder / "domain.pddl")
     shutil.copy(DATA / "quickest.pddl", folder / "p01.pddl")
+    (folder / "p02.pddl").write_text(                   # no metric: total-time, the plan's end
+        (DATA / "quickest.pddl").read_text().replace("(:metric minimize (total-time))", ""))
     out = tmp_path / "out"
     assert main(["bench", str(folder), "--optimise", "--steps", "6", "--time-limit", "60",
                  "--jobs", "1", "--out", str(out), "--brief"]) == 0
     report = (out / "report.md").read_text()
     assert "| commute | p01 | 30 | 7.01 | 76.6 % | yes |" in report
+    assert "| commute | p02 | 30 | 7.01 | 76.6 % | yes |" in report
     assert "--optimise --time-limit 54" in report      # casplan's own limit, under the session's

@@ -68,6 +68,7 @@ class Extracted:
     message: str = ""                  # ... and its word on the outcome
     first_metric: float | None = None  # ... with --optimise: its first plan's metric
     optimality: str = ""               # ... and what it proved about its last plan
+    has_metric: bool = True            # ... False: the problem has no metric (in its JSON)
     end: str | None = None             # the plan ends by waiting until then
 
     def text(self) -> str:
@@ -92,13 +93,21 @@ def extract(output: str, vocabulary: Vocabulary, ends: bool = False) -> Extracte
     text = next((data[key] for key in ("text", "plan") if isinstance(data.get(key), str)), None)
     horizon = data.get("horizon", (data.get("stats") or {}).get("horizon", data.get("steps")))
     inner = None if text is None else _text_plan(text, vocabulary, ends, enhsp=False)
-    improvements = data.get("improvements") or [{}]
-    first = improvements[0].get("metric") if isinstance(improvements[0], dict) else None
+    first = _first_metric(data.get("improvements"))
     return Extracted(None if inner is None else inner.steps or (), False,
                      horizon if isinstance(horizon, int) else None,
                      str(data.get("message") or ""),
-                     first if isinstance(first, (int, float)) else None,
-                     str(data.get("optimality") or ""), None if inner is None else inner.end)
+                     first_metric=first, optimality=str(data.get("optimality") or ""),
+                     has_metric=data.get("metric") is not None,
+                     end=None if inner is None else inner.end)
+
+
+def _first_metric(improvements) -> float | None:
+    """The metric of the first plan in casplan's ``--optimise`` output, if any."""
+    if not isinstance(improvements, list) or not improvements or not isinstance(improvements[0], dict):
+        return None
+    first = improvements[0].get("metric")
+    return first if isinstance(first, (int, float)) else None
 
 
 def _json_object(output: str) -> dict | None:

@@ -119,8 +119,9 @@ def _header(session: Session) -> str:
 
 
 def _quality_table(session: Session) -> list[str]:
-    """casplan's first and last plan per problem, by the metric its validator computed
-    for the last (and casplan for the first), and what casplan proved."""
+    """casplan's first and last plan per problem, by the metric (casplan's value for
+    the first, the validator's for the last; the plan's end where the problem has
+    no metric and casplan minimised total-time), and what casplan proved."""
     rows = ["| family | problem | first plan | optimised plan | improvement | proved |",
             "|---|---|---|---|---|---|"]
     for run in session.runs:
@@ -130,10 +131,11 @@ def _quality_table(session: Session) -> list[str]:
             rows.append(f"| {run.family} | {run.instance} | {CELL.get(run.status, run.verdict)} | | | |")
             continue
         first = run.first_metric
+        last = run.makespan if run.optimality and not run.has_metric else run.metric
         gain = ("" if first is None or first == 0
-                else f"{100 * abs(first - run.metric) / abs(first):.1f} %")
+                else f"{100 * abs(first - last) / abs(first):.1f} %")
         proved = "yes" if run.optimality.startswith("optimal") else "no"
-        rows.append(f"| {run.family} | {run.instance} | {_number(first)} | {_number(run.metric)} "
+        rows.append(f"| {run.family} | {run.instance} | {_number(first)} | {_number(last)} "
                     f"| {gain} | {proved} |")
     return rows
 

@@ -133,6 +133,7 @@ class Run:
     reason: str = ""               # why it is not a validated plan, in one line
     first_metric: float | None = None   # with --optimise: the metric of casplan's first plan
     optimality: str = ""           # with --optimise: what casplan proved about its last plan
+    has_metric: bool = True        # False: the problem has none (casplan's JSON says so)
 
     @property
     def validated(self) -> bool:
@@ -292,7 +293,8 @@ def execute(instance: Instance, planner: Planner, settings: Settings, vocabulary
         horizon = settings.steps
     return Run(**common, verdict=verdict, horizon=horizon, plan_length=len(plan.steps),
                makespan=float(plan.makespan()), metric=metric, reason=reason,
-               first_metric=found.first_metric, optimality=found.optimality)
+               first_metric=found.first_metric, optimality=found.optimality,
+               has_metric=found.has_metric)
 
 
 def _validate(plan_file: Path, base: Path, instance: Instance, settings: Settings,
