@@ -43,10 +43,11 @@ def plan_result(result, task, text: str | None, files: dict[str, str], semantics
     printed as ``text``; ``files`` are the files read, by role; ``improvements``
     the better plans --optimise found on the way."""
     from . import __version__
+    from .semantics import semantics as semantics_named
     from .validate import read_plan
     plan = makespan = metric = None
     if text is not None:
-        written = read_plan(text, task)
+        written = read_plan(text, task, semantics=semantics_named(semantics))
         plan = _steps(result.plan, written)
         makespan = {"decimal": decimal(written.makespan()),
                     "exact": str(Fraction(result.plan.makespan()))}

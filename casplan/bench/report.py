@@ -50,8 +50,10 @@ def render(session: Session, plots: list[tuple[str, str]], *, level: int = 1, br
     table = "Table 1, fixed horizon" if settings.mode == "fixed" else "Table 2, cumulative times"
     horizon = f", horizon {settings.steps}" if settings.steps else ""
     size = f"{len(session.families())} folder(s), {len(session.instances)} problem(s)"
-    parts = [f"{h} casplan bench: {size}, {settings.mode} mode{horizon}, {settings.time_limit:g} s limit", "",
-             _header(session), ""]
+    judged = ("" if settings.semantics == "val" else
+              f"; every planner planned for and was judged under --semantics {settings.semantics}")
+    parts = [f"{h} casplan bench: {size}, {settings.mode} mode{horizon}, {settings.time_limit:g} s limit"
+             f"{judged}", "", _header(session), ""]
     contradicted = [r for r in session.runs if r.confirmed == "no"]
     if contradicted:
         parts += [f"**DISAGREEMENT: {len(contradicted)} \"no plan\" answer(s) of casplan contradicted by a "
@@ -122,8 +124,9 @@ def _header(session: Session) -> str:
 
 
 def _quality_table(session: Session) -> list[str]:
-    """casplan's first and last plan per problem, by the metric its validator computed
-    for the last (and casplan for the first), and what casplan proved."""
+    """casplan's first and last plan per problem, by the metric (casplan's value for
+    the first, the validator's for the last; the plan's end where the problem has
+    no metric and casplan minimised total-time), and what casplan proved."""
     rows = ["| family | problem | first plan | optimised plan | improvement | proved |",
             "|---|---|---|---|---|---|"]
     for run in session.runs:
@@ -133,10 +136,11 @@ def _quality_table(session: Session) -> list[str]:
             rows.append(f"| {run.family} | {run.instance} | {CELL.get(run.status, run.verdict)} | | | |")
             continue
         first = run.first_metric
+        last = run.makespan if run.optimality and not run.has_metric else run.metric
         gain = ("" if first is None or first == 0
-                else f"{100 * abs(first - run.metric) / abs(first):.1f} %")
+                else f"{100 * abs(first - last) / abs(first):.1f} %")
         proved = "yes" if run.optimality.startswith("optimal") else "no"
-        rows.append(f"| {run.family} | {run.instance} | {_number(first)} | {_number(run.metric)} "
+        rows.append(f"| {run.family} | {run.instance} | {_number(first)} | {_number(last)} "
                     f"| {gain} | {proved} |")
     return rows
 

@@ -53,6 +53,11 @@ def configure(parser) -> None:
                              "(default 0: never)")
     parser.add_argument("--budget", type=float, metavar="S",
                         help="wall seconds for the whole session; runs not started by then are skipped")
+    parser.add_argument("--semantics", choices=("val", "exact"), default="val",
+                        help="how casplan plans and how every plan (casplan's and the peers') is "
+                             "judged: val (VAL's reading, the default) or exact (exact comparisons, "
+                             "plans may end by waiting; a peer's interfering actions at one "
+                             "instant, as ENHSP prints them, go one tolerance apart)")
     parser.add_argument("--optimise", "--optimize", action="store_true",
                         help="run casplan with --optimise (its own time limit a little under "
                              "--time-limit, so that it ends with its best plan) and report the "
@@ -74,7 +79,8 @@ def run(args) -> int:
     if args.time_limit <= 0 or args.jobs < 1 or (args.steps is not None and args.steps < 0):
         raise CasplanError("--time-limit must be positive, --jobs at least 1, --steps not negative")
     within = optimise_within(args.time_limit) if args.optimise else None
-    planners = [casplan_planner(args.casplan_command or DEFAULT_CASPLAN, args.mode, args.steps, within)]
+    planners = [casplan_planner(args.casplan_command or DEFAULT_CASPLAN, args.mode, args.steps, within,
+                                args.semantics)]
     planners += [peer_planner(spec) for spec in args.peer]
     if len({p.name for p in planners}) != len(planners):
         raise CasplanError("two planners have the same name")
@@ -84,7 +90,7 @@ def run(args) -> int:
     settings = Settings(mode=args.mode, steps=args.steps, time_limit=args.time_limit, jobs=args.jobs,
                         tolerance=args.tolerance, logs=Path(args.logs) if args.logs else out / "logs",
                         give_up=args.give_up, budget=args.budget, optimise=args.optimise,
-                        confirm=not args.no_confirm)
+                        semantics=args.semantics, confirm=not args.no_confirm)
     # a `kill` (SIGTERM) would end this process at once and leave the run in
     # progress going on without its time limit: it stops the runs first, as Ctrl-C does
     signal.signal(signal.SIGTERM, _terminated)

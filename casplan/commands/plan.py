@@ -7,6 +7,7 @@ stderr. Exit status: 0 plan found, 1 no plan within the bound or the time
 limit, 2 bad or unsupported input."""
 from __future__ import annotations
 
+import os
 import sys
 import time
 
@@ -36,7 +37,11 @@ def configure(parser) -> None:
     parser.add_argument("--step", type=positive_int, default=1, metavar="S",
                         help="horizon increment in cumulative mode (default 1)")
     parser.add_argument("--time-limit", type=positive_number, metavar="SECONDS",
-                        help="give up after this long")
+                        help="give up after this long (reading, grounding, encoding, solving "
+                             "and validating included)")
+    parser.add_argument("--memory-limit", type=positive_number, metavar="MB",
+                        help="give up once the process has used this much memory (default: "
+                             "no limit)")
     parser.add_argument("--encoding", choices=("basic", "heur", "estim"), default=None,
                         help="encoding variant (default: the fastest measured, see bench/RESULTS.md)")
     parser.add_argument("--solver", choices=("lpx", "ezcsp"), default="lpx",
@@ -46,6 +51,11 @@ def configure(parser) -> None:
     parser.add_argument("--tolerance", type=positive_number, default=0.01, metavar="T",
                         help="VAL's -t: the plan is validated with it and interfering happenings "
                              "are at least T apart (default 0.01)")
+    parser.add_argument("--semantics", choices=("val", "exact"), default="val",
+                        help="val: VAL's reading (comparisons within 1e-4, the plan ends at its "
+                             "last happening; default); exact: comparisons exact, the plan may "
+                             "end by waiting (its last line 'T: @PlanEND'), as ENHSP and Patty "
+                             "read their models")
     parser.add_argument("--no-symmetry", action="store_true",
                         help="do not order interchangeable objects")
     parser.add_argument("--optimise", "--optimize", action="store_true",
@@ -61,8 +71,10 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
+    from .. import limits
     from ..planner import DEFAULT_VARIANT, PlannerOptions, plan
     from ..task import load_task
+    limits.start(args.time_limit, args.memory_limit)
     if args.planfile is not None:
         if args.output is not None:
             raise CasplanError("the plan file is given twice (PLANFILE and -o): give one")
@@ -76,11 +88,15 @@ def run(args) -> int:
     started = time.perf_counter()
     task = load_task(args.domain, args.problem)
     loaded = time.perf_counter() - started
+    left = limits.remaining()
+    if left == 0:
+        raise limits.LimitReached("time limit reached")
     options = PlannerOptions(variant=args.encoding or DEFAULT_VARIANT, solver=args.solver,
                              steps=args.steps, max_steps=args.max_steps, step=args.step,
-                             time_limit=args.time_limit, tolerance=args.tolerance,
+                             time_limit=left, tolerance=args.tolerance,
                              symmetry=not args.no_symmetry, statistics=args.stats or args.json,
-                             optimise=args.optimise, threads=args.threads)
+                             optimise=args.optimise, threads=args.threads,
+                             semantics=args.semantics)
 
     def progress(p) -> None:
         if args.quiet:
@@ -101,14 +117,14 @@ def run(args) -> int:
             print(f"casplan: plan with metric {format_number(found.metric)} ({found.objective}), "
                   f"{happenings} happenings, after {elapsed:.2f} s", file=sys.stderr)
         if args.output:
-            failure = _write(args.output, printed(task, found.plan, args.tolerance))
+            failure = _write(args.output, printed(task, found.plan, args.tolerance, args.semantics))
             if failure:
                 raise failure
 
     result = plan(task, options, progress, improved if args.optimise else None)
     text = None
     if result.plan is not None:
-        text = printed(task, result.plan, args.tolerance)
+        text = printed(task, result.plan, args.tolerance, args.semantics)
         if result.metric is not None and not args.quiet:
             print(f"casplan: metric {format_number(result.metric)} ({result.objective})"
                   + (f": {result.optimality}" if result.optimality else ""), file=sys.stderr)
@@ -133,12 +149,18 @@ def run(args) -> int:
         sys.stdout.write(text)
     else:
         print(f"casplan: {result.message}", file=sys.stderr)
+    if args.output and text is None:
+        print(f"casplan: no plan, so nothing was written to {args.output}"
+              + (" (it keeps what it held before)" if os.path.exists(args.output) else ""),
+              file=sys.stderr)
     if failure:
         raise failure
     if args.plot and text is not None:
+        from ..semantics import semantics
         from ..validate import read_plan
         from .plot import draw
-        draw(task, read_plan(text, task), args.tolerance, args.plot)
+        draw(task, read_plan(text, task, semantics=semantics(args.semantics)), args.tolerance,
+             args.plot)
     return 0 if text is not None else 1
 
 
@@ -149,7 +171,6 @@ def _write(path: str, text: str):
     regular file (or a new one) is written through a file beside it that then
     replaces it whole, so that it never holds half a plan, even when the process
     is killed; anything else (a device, a pipe) is written as it is."""
-    import os
     import stat
     import tempfile
     from ..errors import CasplanError
@@ -206,15 +227,18 @@ def _flow_report(result) -> list[str]:
     return lines
 
 
-def printed(task, found, tolerance: float) -> str:
-    """The plan text, with enough digits that the text itself is valid
-    (``found`` is: the planner validated it; a text that reads back as
-    exactly ``found`` needs no second validation)."""
+def printed(task, found, tolerance: float, semantics: str = "val") -> str:
+    """The plan text, with enough digits that the text itself is valid under
+    ``semantics`` (``found`` is: the planner validated it; a text that reads
+    back as exactly ``found`` needs no second validation)."""
     from ..planner import format_plan
+    from ..semantics import semantics as semantics_named
     from ..validate import read_plan, validate
+    reading = semantics_named(semantics)
     for text in (format_plan(found), found.format(12)):
-        written = read_plan(text, task)
-        if _steps(written) == _steps(found) or validate(task, written, tolerance).valid:
+        written = read_plan(text, task, semantics=reading)
+        if (_steps(written) == _steps(found) and written.end == found.end) \
+                or validate(task, written, tolerance, reading).valid:
             return text
     raise CasplanError("the plan found is valid, but not once its times are printed in decimal")
 

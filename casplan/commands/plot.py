@@ -27,11 +27,11 @@ def configure(parser) -> None:
 def run(args) -> int:
     from ..plot.figure import check_format
     from ..task import load_task
-    from ..validate import read_plan
+    from ..validate import read_plan_file
     check_output(args.output, (args.domain, args.problem, args.plan))
     check_format(args.output)
     task = load_task(args.domain, args.problem)
-    report = draw(task, read_plan(args.plan, task), args.tolerance, args.output, args.fluents)
+    report = draw(task, read_plan_file(args.plan, task), args.tolerance, args.output, args.fluents)
     print(report.format().splitlines()[0] + (f": {report.message}" if not report.valid else ""))
     return 0 if report.valid else 1
 

@@ -10,6 +10,7 @@ more than solving them.
 """
 from __future__ import annotations
 
+import threading
 from fractions import Fraction
 
 import z3
@@ -20,10 +21,18 @@ from .system import EQ, LE, all_reasons, pivot_order
 
 
 CORE_TIMEOUT_MS = 250
+# Z3's Python objects share one context, which is not safe to use from two
+# threads at once (clingo's parallel search, plan --threads: a segmentation fault)
+_CONTEXT = threading.Lock()
 
 
 def solve(constraints: list[tuple[Poly, str, int, str | None]], timeout_ms: int):
     """('sat', values of the variables), or ('unsat' | 'unknown', reasons)."""
+    with _CONTEXT:
+        return _solve(constraints, timeout_ms)
+
+
+def _solve(constraints, timeout_ms: int):
     every = all_reasons(constraints)
     constraints = _distinct(constraints)
     # nlsat's time depends on the order of the variables: times first, as
