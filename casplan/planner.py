@@ -9,6 +9,12 @@ the fluents there, the condition as a constraint on them); where the plan
 relied on discretised flows, their sub-steps are made finer; otherwise the
 candidate is forbidden; and the horizon is solved again (casplan/encode/
 expansion.py). No plan at a horizon means the next one is tried.
+
+A plan is returned only with a text that is valid as it reads: times printed
+in decimal are rounded, and a plan that met a condition exactly (a tank filled
+to the brim) can break. Then the condition gets room in the encoding and the
+horizon is solved again; "no plan" then says that plans were found which hold
+only with exact times.
 """
 from __future__ import annotations
 
@@ -77,6 +83,7 @@ class Result:
     flows: str = "exact"             # how the plan's flows were computed
     parts: dict = field(default_factory=dict)         # kind of contribution -> which
     left_out: int = 0                # statements of base.lp that cannot apply to the task
+    text: str | None = None          # the plan as printed, valid as it reads
 
 
 class Deadline:
@@ -120,12 +127,16 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
         if on_progress:
             on_progress(p)
 
-    refinements = {"checkpoint": 0, "discretise": 0, "forbid": 0}
+    refinements = {"checkpoint": 0, "discretise": 0, "room": 0, "forbid": 0}
     seen: dict = {}          # where unforeseen switches got checkpoints (expansion.refinement)
+    rooms: dict = {}         # requirements given room (expansion.room)
+    unprintable = None       # (steps, why) of the last plan that broke once printed
 
-    def result(found, status, steps, message="", report=None, flows="exact") -> Result:
+    def result(found, status, steps, message="", report=None, flows="exact", text=None) -> Result:
+        if status == "timeout" and unprintable is not None:
+            message += f"; {_unprintable(*unprintable)}"
         return Result(found, status, steps, message, progress, times, report, refinements, flows,
-                      encoding.flows.kinds, encoding.left_out)
+                      encoding.flows.kinds, encoding.left_out, text)
 
     last = 0
     for steps in horizons(options):
@@ -146,19 +157,31 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
             checked = time.perf_counter()
             report = validate(task, found, options.tolerance)
             times["validate"] = times.get("validate", 0.0) + time.perf_counter() - checked
+            text = printed = None
             if report.valid:
+                checked = time.perf_counter()
+                text, printed = printable(task, found, options.tolerance)
+                times["validate"] += time.perf_counter() - checked
+            if text is not None:
                 note(Progress(steps, "plan", ground, solve_time, statistics()))
                 approximate = any(a.name == "inflow" and not
                                   encoding.flows.contexts[a.arguments[0].number].exact
                                   for a in answer.atoms)
-                return result(found, "plan", steps, report=report,
+                return result(found, "plan", steps, report=report, text=text,
                               flows=f"approximate ({solver.approximation.describe()})"
                               if approximate else "exact")
-            note(Progress(steps, f"rejected ({report.category}: {report.message})", ground,
-                          solve_time, statistics()))
+            if printed is not None:
+                report, unprintable = printed, (steps, printed.message)
+            note(Progress(steps, f"rejected {'once printed ' if printed else ''}"
+                          f"({report.category}: {report.message})",
+                          ground, solve_time, statistics()))
             started = time.perf_counter()
-            from .encode.expansion import forbid, refinement    # (most plans need none)
-            step = refinement(encoding, answer, report, len(progress), seen)
+            from .encode.expansion import forbid, refinement, room   # (most plans need none)
+            if printed is not None:
+                step = room(encoding, report, len(progress), rooms) or \
+                    forbid(encoding, answer, len(progress))
+            else:
+                step = refinement(encoding, answer, report, len(progress), seen)
             if step.kind == "discretise" and not solver.approximation.refine():
                 step = forbid(encoding, answer, len(progress))
             refinements[step.kind] += 1
@@ -166,6 +189,9 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
                 solver.refine(step.text, step.parts)
             ground = time.perf_counter() - started
     message = f"no plan with at most {last} steps"
+    if unprintable is not None:
+        message += (" stays valid once its times are printed in decimal: "
+                    f"{_unprintable(*unprintable)}, and none was found with room to spare")
     # whether waiting would reach the goal only explains the failure, and it is
     # a search of its own at the largest horizon, which can take minutes where
     # the planning took a second (generator-linear-patty p01): it gets as long
@@ -177,6 +203,11 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
         message += (f"; with {last} steps the goal is reached only by waiting after the last "
                     "happening, and a PDDL+ plan ends at its last happening (as in VAL)")
     return result(None, "bound", last, message)
+
+
+def _unprintable(steps: int, why: str) -> str:
+    return (f"the plans found with {steps} steps hold only with exact rational times "
+            f"(printed in decimal, {why})")
 
 
 def _solver(encoding: Encoding, options: PlannerOptions):
@@ -205,6 +236,25 @@ def extract(encoding: Encoding, answer) -> Plan:
             op: DurativeAction = encoding.operators[term]
             steps.append(PlanStep(tend[start], op.name, tend[end] - tend[start]))
     return Plan(tuple(sorted(steps, key=lambda p: (p.time, p.name))))
+
+
+def printable(task: Task, plan: Plan, tolerance: float):
+    """``(text, None)``: the text of ``plan`` (valid), valid as it reads; or
+    ``(None, report)`` with the validator's report of the printed plan where
+    no text of it is (its validity hinged on exact rational times)."""
+    from .validate import read_plan, validate
+    for text in (format_plan(plan), plan.format(12)):
+        written = read_plan(text, task)
+        if _steps(written) == _steps(plan):
+            return text, None
+        report = validate(task, written, tolerance)
+        if report.valid:
+            return text, None
+    return None, validate(task, read_plan(format_plan(plan), task), tolerance)
+
+
+def _steps(plan: Plan) -> list[tuple]:
+    return [(s.time, s.name, s.duration) for s in plan.steps]
 
 
 def format_plan(plan: Plan) -> str:

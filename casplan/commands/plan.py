@@ -63,9 +63,7 @@ def run(args) -> int:
             print("casplan:   " + ", ".join(f"{k} {v}" for k, v in p.stats.items()), file=sys.stderr)
 
     result = plan(task, options, progress)
-    text = None
-    if result.plan is not None:
-        text = printed(task, result.plan, args.tolerance)
+    text = result.text
     total = time.perf_counter() - started
     if args.stats:
         times = {"parse+ground": loaded, **result.times, "total": total}
@@ -123,24 +121,6 @@ def _flow_report(result) -> list[str]:
     if result.plan is not None:
         lines.append(f"plan flows: {result.flows}")
     return lines
-
-
-def printed(task, found, tolerance: float) -> str:
-    """The plan text, with enough digits that the text itself is valid
-    (``found`` is: the planner validated it; a text that reads back as
-    exactly ``found`` needs no second validation)."""
-    from ..errors import CasplanError
-    from ..planner import format_plan
-    from ..validate import read_plan, validate
-    for text in (format_plan(found), found.format(12)):
-        written = read_plan(text, task)
-        if _steps(written) == _steps(found) or validate(task, written, tolerance).valid:
-            return text
-    raise CasplanError("the plan found is valid, but not once its times are printed in decimal")
-
-
-def _steps(plan) -> list[tuple]:
-    return [(s.time, s.name, s.duration) for s in plan.steps]
 
 
 def _as_json(result, text, loaded: float, total: float) -> dict:

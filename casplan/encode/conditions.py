@@ -82,6 +82,16 @@ def requirement(cmp: Compare, margin: Fraction) -> Linear | bool:
     return Linear(key, op, bound)
 
 
+def with_room(linear: Linear, room: Fraction) -> Linear | None:
+    """``linear`` kept ``room`` inside its bound (None for an equality, which
+    has no inside): what a requirement becomes where the plan found met it so
+    closely that printing its times in decimal broke it."""
+    if linear.op == "eq":
+        return None
+    shift = -room if linear.op == "le" else room
+    return Linear(linear.coeffs, linear.op, linear.bound + shift)
+
+
 def switches(cmp: Compare, slack: Fraction, margin: Fraction) -> list[Switch] | bool:
     """The half-spaces of a process or event comparison, at the validator's
     switching points (``=`` is two half-spaces)."""
@@ -197,6 +207,7 @@ class ConditionFacts:
         self.slack = slack
         self.lines: list[str] = []
         self.lins: dict[Linear, int] = {}
+        self.tests: set[int] = set()          # lins written as estim's test facts
         self.conds: dict[Condition, int | None] = {}
         self.never: set[int] = set()          # conditions with no disjunct
         self.taken = 0                        # lines already handed out
@@ -206,13 +217,20 @@ class ConditionFacts:
         new, self.taken = self.lines[self.taken:], len(self.lines)
         return new
 
-    def lin(self, linear: Linear) -> int:
+    def lin(self, linear: Linear, plain: bool = False) -> int:
+        """The id of ``linear``, with its facts written the first time; ``plain``:
+        a ``lin`` fact even where estim's ``test`` would do (for a refinement
+        that writes the constraint rules of its ``lin`` itself)."""
         known = self.lins.get(linear)
         if known is not None:
+            if plain and known in self.tests:
+                self.tests.discard(known)
+                self.lines.append(f"lin({known},{linear.op},{rational(linear.bound)}).")
             return known
         ident = self.lins[linear] = len(self.lins)
-        test = self.test(linear)
+        test = None if plain else self.test(linear)
         if test is not None:
+            self.tests.add(ident)
             self.lines.append(f"test({ident},{test}).")
         else:
             self.lines.append(f"lin({ident},{linear.op},{rational(linear.bound)}).")

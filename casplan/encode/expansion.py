@@ -17,6 +17,11 @@ a plan whose flows were discretised refines the discretisation instead
 (``discretise``), and any other rejection forbids the candidate's happenings,
 so that the search moves on.
 
+A candidate the validator accepts with its exact rational times may still fail
+once its times are printed in decimal (a refuel ends with the tank exactly
+full): the required comparison it broke then gets room (``room``), and the
+search looks for a plan that meets it with room to spare.
+
 In a discretised step, an event or switch just before the step's end is the
 flow's error at the end (the true flow crossed where the approximate one did
 not): checkpoints there would change nothing, the discretisation is refined.
@@ -33,6 +38,9 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+from ..errors import UnsupportedError
+from ..task.expr import Compare, Not, push_negation
+from .conditions import Linear, requirement, with_room
 from .facts import Encoding
 from .names import rational
 from ..record import field, record
@@ -48,7 +56,7 @@ POINTS = 4
 
 @record
 class Refinement:
-    kind: str                                   # 'checkpoint', 'discretise' or 'forbid'
+    kind: str                       # 'checkpoint', 'discretise', 'room' or 'forbid'
     text: str = ""
     parts: list = field(default_factory=list)
 
@@ -84,6 +92,56 @@ def refinement(encoding: Encoding, answer, report, count: int,
     if approximate:
         return Refinement("discretise")
     return forbid(encoding, answer, count)
+
+
+# Room given to a requirement that a plan met too closely to survive printing:
+# the first is far above the error of times printed with 9 decimals; each time
+# the same requirement breaks again, it gets ROOM_GROWTH times more, up to MAX_ROOM.
+FIRST_ROOM = Fraction(1, 10**6)
+ROOM_GROWTH = 100
+MAX_ROOM = Fraction(1, 100)
+
+
+def room(encoding: Encoding, report, count: int, rooms: dict) -> Refinement | None:
+    """Room for the required comparison that ``report`` (of the plan as
+    printed) found false: the comparison is required again, ``rooms[its lin]``
+    inside its bound, wherever it is required (a further ``num`` of each
+    condition with it). None where that cannot help: the violation is no
+    linear requirement of the encoding, an equality, or already had MAX_ROOM.
+    ``rooms`` (kept by the caller): lin id -> room given so far."""
+    base = _requirement(encoding, report)
+    if base is None:
+        return None
+    conds = encoding.conditions
+    ident = conds.lins[base]
+    size = rooms[ident] * ROOM_GROWTH if ident in rooms else FIRST_ROOM
+    wider = with_room(base, size)
+    if wider is None or size > MAX_ROOM:
+        return None
+    rooms[ident] = size
+    kept = conds.lin(wider, plain=True)
+    part = f"refinement_{count}"
+    rules = "".join(
+        f"&sum{{ P/Q*X : coef({kept},N,P,Q), var_at(W,T,N,X) }} {op} R/S :- "
+        f"need({kept},W,T), lin({kept},{kind},R,S).\n" for kind, op in (("le", "<="), ("ge", ">=")))
+    text = ("\n".join(conds.take_new()) + f"\nnum(C,K,{kept}) :- num(C,K,{ident}).\n"
+            f"need({kept},W,T) :- chosen(C,K,W,T), num(C,K,{kept}).\n" + rules)
+    return Refinement("room", f"#program {part}.\n{text}", [(part, [])])
+
+
+def _requirement(encoding: Encoding, report) -> Linear | None:
+    """The linear requirement of the encoding that ``report`` found violated."""
+    cond = report.condition
+    if isinstance(cond, Not):
+        cond = push_negation(cond)
+    if report.category not in ("precondition", "invariant", "goal-not-satisfied") \
+            or not isinstance(cond, Compare):
+        return None
+    try:
+        linear = requirement(cond, encoding.options.margin)
+    except UnsupportedError:
+        return None
+    return linear if isinstance(linear, Linear) and linear in encoding.conditions.lins else None
 
 
 def forbid(encoding: Encoding, answer, count: int) -> Refinement:
