@@ -131,6 +131,16 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
     seen: dict = {}          # where unforeseen switches got checkpoints (expansion.refinement)
     rooms: dict = {}         # requirements given room (expansion.room)
     unprintable = None       # (steps, why) of the last plan that broke once printed
+    # the first plan valid as printed only within VAL's slack (result arguments,
+    # and why), returned if no plan with room is found at its horizon
+    slack_only = None
+
+    def within_slack() -> Result:
+        (found, status, steps, _, report, flows, text), why = slack_only
+        note(Progress(steps, "plan (within VAL's slack)", 0.0, 0.0, {}))
+        return result(found, status, steps, f"the plan holds only within VAL's slack of "
+                      f"1e-4 (without it, {why}); no plan with room to spare was found with "
+                      f"{steps} steps", report, flows, text)
 
     def result(found, status, steps, message="", report=None, flows="exact", text=None) -> Result:
         if status == "timeout" and unprintable is not None:
@@ -145,11 +155,13 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
         for _ in range(MAX_EXPANSIONS + 1):
             if deadline.passed():
                 note(Progress(steps, "timeout", ground, 0.0, {}))
-                return result(None, "timeout", steps, "time limit reached")
+                return within_slack() if slack_only else \
+                    result(None, "timeout", steps, "time limit reached")
             status, answer, solve_time = solver.solve(deadline.left())
             if status == "timeout":
                 note(Progress(steps, "timeout", ground, solve_time, statistics()))
-                return result(None, "timeout", steps, "time limit reached")
+                return within_slack() if slack_only else \
+                    result(None, "timeout", steps, "time limit reached")
             if status == "unsat":
                 note(Progress(steps, "no plan", ground, solve_time, statistics()))
                 break
@@ -163,23 +175,31 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
                 text, printed = printable(task, found, options.tolerance)
                 times["validate"] += time.perf_counter() - checked
             if text is not None:
-                note(Progress(steps, "plan", ground, solve_time, statistics()))
-                approximate = any(a.name == "inflow" and not
-                                  encoding.flows.contexts[a.arguments[0].number].exact
-                                  for a in answer.atoms)
-                return result(found, "plan", steps, report=report, text=text,
-                              flows=f"approximate ({solver.approximation.describe()})"
-                              if approximate else "exact")
+                flows = "exact"
+                if any(a.name == "inflow" and not
+                       encoding.flows.contexts[a.arguments[0].number].exact for a in answer.atoms):
+                    flows = f"approximate ({solver.approximation.describe()})"
+                accepted = (found, "plan", steps, "", report, flows, text)
+                if printed is None:
+                    note(Progress(steps, "plan", ground, solve_time, statistics()))
+                    return result(*accepted)
+                if slack_only is None:
+                    slack_only = accepted, printed.message
+            if printed is not None and text is None:
+                unprintable = (steps, printed.message)
             if printed is not None:
-                report, unprintable = printed, (steps, printed.message)
-            note(Progress(steps, f"rejected {'once printed ' if printed else ''}"
+                report = printed
+            what = "rejected" if text is None else "has no room"
+            note(Progress(steps, f"{what}{' once printed' if printed else ''} "
                           f"({report.category}: {report.message})",
                           ground, solve_time, statistics()))
             started = time.perf_counter()
             from .encode.expansion import forbid, refinement, room   # (most plans need none)
             if printed is not None:
-                step = room(encoding, report, len(progress), rooms) or \
-                    forbid(encoding, answer, len(progress))
+                step = room(encoding, report, len(progress), rooms)
+                if step is None and text is not None:
+                    return within_slack()
+                step = step or forbid(encoding, answer, len(progress))
             else:
                 step = refinement(encoding, answer, report, len(progress), seen)
             if step.kind == "discretise" and not solver.approximation.refine():
@@ -188,6 +208,8 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
             if step.kind != "discretise":
                 solver.refine(step.text, step.parts)
             ground = time.perf_counter() - started
+        if slack_only is not None:
+            return within_slack()
     message = f"no plan with at most {last} steps"
     if unprintable is not None:
         message += (" stays valid once its times are printed in decimal: "
@@ -239,18 +261,21 @@ def extract(encoding: Encoding, answer) -> Plan:
 
 
 def printable(task: Task, plan: Plan, tolerance: float):
-    """``(text, None)``: the text of ``plan`` (valid), valid as it reads; or
-    ``(None, report)`` with the validator's report of the printed plan where
-    no text of it is (its validity hinged on exact rational times)."""
+    """How ``plan`` (valid) fares once printed: ``(text, None)``, a text valid as
+    it reads and without VAL's slack; ``(text, report)``, one valid only within
+    that slack, with the strict validator's report; ``(None, report)``, none
+    valid (its validity hinged on exact rational times), with the report of
+    the printed plan."""
     from .validate import read_plan, validate
+    within_slack = None
     for text in (format_plan(plan), plan.format(12)):
         written = read_plan(text, task)
-        if _steps(written) == _steps(plan):
-            return text, None
-        report = validate(task, written, tolerance)
-        if report.valid:
-            return text, None
-    return None, validate(task, read_plan(format_plan(plan), task), tolerance)
+        if _steps(written) == _steps(plan) or validate(task, written, tolerance).valid:
+            strict = validate(task, written, tolerance, strict=True)
+            if strict.valid:
+                return text, None
+            within_slack = within_slack or (text, strict)
+    return within_slack or (None, validate(task, read_plan(format_plan(plan), task), tolerance))
 
 
 def _steps(plan: Plan) -> list[tuple]:

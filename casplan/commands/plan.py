@@ -77,6 +77,8 @@ def run(args) -> int:
         print(json.dumps(_as_json(result, text, loaded, total), indent=2))
     elif text is not None:
         sys.stdout.write(text)
+        if result.message:
+            print(f"casplan: note: {result.message}", file=sys.stderr)
     else:
         print(f"casplan: {result.message}", file=sys.stderr)
     if failure:

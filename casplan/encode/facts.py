@@ -13,7 +13,7 @@ from math import lcm
 
 from ..errors import UnsupportedError
 from ..record import field, record
-from ..task.expr import Fluent, linear_form, uses_duration
+from ..task.expr import Fluent, comparisons_of, fluents_of, linear_form, uses_duration
 from ..task.model import DurativeAction, Effect, Task
 from .cascades import refiring
 from .conditions import ConditionFacts, Linear
@@ -241,7 +241,10 @@ class _FactWriter:
         self.current = None
 
         out.append("% happenings that interfere")
-        out.extend(f"mutex({a},{b})." for a, b in mutex_pairs(happenings))
+        watched = frozenset(f.name for x in (*task.processes, *task.events)
+                            for c in comparisons_of(x.precondition)
+                            for f in fluents_of(c.left) | fluents_of(c.right))
+        out.extend(f"mutex({a},{b})." for a, b in mutex_pairs(happenings, watched))
         ordered = self.options.symmetry and self.symmetry(mentions)
         if self.options.variant == "heur":
             out.append("% happenings every plan needs, applicable initially")

@@ -3,7 +3,11 @@ stricter (two updates of one fluent interfere here, though they commute), so
 that the effects of a step can be written as one equation per fluent.
 
 Two happenings interfere when one adds an atom the other deletes, one changes
-an atom the other reads, or one changes a fluent the other reads or changes.
+an atom the other reads, or one changes a fluent the other reads or changes;
+and, for VAL's sake, when they change two instances of a function that the
+condition of a process or event compares: after a happening that changes
+several, VAL starts and fires those of one instance only (casplan/validate/
+triggers.py).
 """
 from __future__ import annotations
 
@@ -13,9 +17,11 @@ from itertools import product
 from ..task.expr import atoms_of, comparisons_of, fluents_of
 
 
-def mutex_pairs(happenings: dict[str, tuple]) -> list[tuple[str, str]]:
+def mutex_pairs(happenings: dict[str, tuple],
+                watched: frozenset[str] = frozenset()) -> list[tuple[str, str]]:
     """Sorted pairs of interfering happening terms. ``happenings`` maps a term to
-    (condition read or None, effect, expressions read ...)."""
+    (condition read or None, effect, expressions read ...); ``watched``: the
+    functions that conditions of processes and events compare."""
     adders, deleters, readers = defaultdict(set), defaultdict(set), defaultdict(set)
     writers, fluent_readers = defaultdict(set), defaultdict(set)
     for term, (cond, effect, *exprs) in happenings.items():
@@ -44,4 +50,12 @@ def mutex_pairs(happenings: dict[str, tuple]) -> list[tuple[str, str]]:
         clash(adders[atom] | deleters[atom], readers[atom])
     for f, ws in writers.items():
         clash(ws, ws | fluent_readers[f])
+    instances = defaultdict(list)
+    for f, ws in writers.items():
+        if f.name in watched:
+            instances[f.name].append(ws)
+    for written in instances.values():
+        for i, first in enumerate(written):
+            for second in written[i + 1:]:
+                clash(first, second)
     return sorted(pairs)

@@ -15,6 +15,7 @@ from ..task.expr import (And, Atom, Compare, Condition, Expr, Fluent, Not, Op, O
                          apply_float, compare_values, evaluate)
 
 SLACK = 1e-4
+STRICT_SLACK = 1e-9     # strict reading: values computed in floats from exact times
 Comparer = Callable[[Compare, float, float], bool]
 
 
@@ -55,6 +56,11 @@ def _ieee_value(expr: Expr, values, duration) -> float:
 def val_compare(c: Compare, left: float, right: float) -> bool:
     """A comparison at a point, within VAL's slack."""
     return compare_values(c.op, left, right, SLACK)
+
+
+def strict_compare(c: Compare, left: float, right: float) -> bool:
+    """A comparison at a point without VAL's slack (up to the rounding of floats)."""
+    return compare_values(c.op, left, right, STRICT_SLACK)
 
 
 def ieee_divide(a: float, b: float) -> float:

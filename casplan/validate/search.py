@@ -14,8 +14,9 @@ from __future__ import annotations
 
 from typing import Iterator
 
-from ..task.expr import Compare, Condition, compare_values, comparisons_of, fluents_of
-from .conditions import Undefined, holds, holds_if_defined, val_compare, violated_part
+from ..task.expr import Compare, Condition, compare_values, comparisons_of, conjuncts, fluents_of
+from .conditions import (STRICT_SLACK, Comparer, Undefined, holds, holds_if_defined, val_compare,
+                         violated_part)
 from .flow import Flow
 from .poly import Poly, bisect, real_roots
 
@@ -30,8 +31,10 @@ STRICT = {"<": "<", "<=": "<", ">": ">", ">=": ">", "=": "=", "!=": "!="}
 class Along:
     """One condition along one flow over [0, horizon]."""
 
-    def __init__(self, cond: Condition, atoms, flow: Flow, horizon: float):
+    def __init__(self, cond: Condition, atoms, flow: Flow, horizon: float,
+                 constant: Comparer = val_compare):
         self.cond, self.atoms, self.flow, self.horizon = cond, atoms, flow, horizon
+        self.constant = constant
         changing = set(flow.changing)
         self.changing = {c for c in comparisons_of(cond) if fluents_of(c.difference()) & changing}
         self.crossings = self._crossings()
@@ -55,11 +58,11 @@ class Along:
         return zip(bounds, bounds[1:])
 
     def compare(self, at_root: bool):
-        """How to decide a comparison: with VAL's slack if it is constant; else
+        """How to decide a comparison: by ``constant`` if it is constant; else
         exactly, and strictly inside a piece (VAL tests ``f(midpoint) > 0``)."""
         def compare(c: Compare, left: float, right: float) -> bool:
             if c not in self.changing:
-                return val_compare(c, left, right)
+                return self.constant(c, left, right)
             if at_root:
                 return compare_values(c.op, left, right, AT_ROOT)
             return compare_values(STRICT[c.op], left, right, 0.0)
@@ -107,12 +110,18 @@ def first_interval(cond: Condition, atoms, flow: Flow, horizon: float, truth: bo
     return None
 
 
-def first_violation(cond: Condition, atoms, flow: Flow,
-                    horizon: float) -> tuple[float, float, Condition] | None:
+def first_violation(cond: Condition, atoms, flow: Flow, horizon: float, accuracy: float = 0.0,
+                    constant: Comparer = val_compare) -> tuple[float, float, Condition] | None:
     """The first instant of the open interval (0, horizon) from which an invariant
     is false, an instant where it is false and the part of it that is false
-    there; ``Undefined`` if it reads an undefined fluent."""
-    along = Along(cond, atoms, flow, horizon)
+    there; ``Undefined`` if it reads an undefined fluent. ``accuracy``: VAL's
+    (a tenth of its tolerance), how far a linear comparison may be off at the
+    ends of the interval (``ends``); 0 asks for no slack there at all.
+    ``constant`` decides the comparisons that do not change along the flow."""
+    along = Along(cond, atoms, flow, horizon, constant)
+    ends = _ends(cond, along, accuracy, 0.0 if constant is val_compare else STRICT_SLACK)
+    if ends and ends[0][0] == 0.0:
+        return ends[0]
     for a, b in along.pieces():
         for start, witness, at_root in ((a, 0.5 * (a + b), False), (b, b, True)):
             if witness >= horizon:
@@ -121,4 +130,42 @@ def first_violation(cond: Condition, atoms, flow: Flow,
             compare = along.compare(at_root)
             if not holds(cond, atoms, values, compare=compare):
                 return start, witness, violated_part(cond, atoms, values, compare=compare)
-    return None
+    return ends[0] if ends else None
+
+
+def _ends(cond: Condition, along: Along, accuracy: float,
+          slack: float) -> list[tuple[float, float, Compare]]:
+    """The comparisons (conjuncts of ``cond``) that fail VAL's test of an
+    invariant at the ends of the interval, as (from, witness, comparison), the
+    ones false from its start first. VAL (``Polynomial::checkInvariant``) tests
+    a comparison that changes along a polynomial p (p >= 0 where it holds) at
+    the ends before looking inside: if linear, p(0) > -a or p(a) > 0, and p(h) >
+    -a or p(h - 5a) > 0, for its accuracy a; if of a higher degree, p(0) >= 0
+    and p(h) >= 0 exactly. (The roots inside the interval then decide, which
+    ``pieces`` does; a root within 0.01 of the start counts there only as one
+    of these ends.) With no accuracy, the ends must hold within ``slack``."""
+    found = []
+    h = along.horizon
+    for c in conjuncts(cond):
+        if c not in along.changing or c.op not in (">", ">=", "<", "<="):
+            continue
+        try:
+            p = along.flow.curve(c.difference())
+        except Undefined:
+            continue
+        if not isinstance(p, Poly) or p.degree < 1:
+            continue
+        if c.op in ("<", "<="):
+            p = -p
+        a = accuracy
+        if p.degree == 1 and a > 0:
+            start = p(0.0) > -a or p(a) > 0
+            end = p(h) > -a or p(h - 5 * a) > 0
+        else:
+            start, end = p(0.0) >= -slack, p(h) >= -slack
+        if not start:
+            found.append((0.0, 0.0, c))
+        elif not end:
+            roots = [r for r in real_roots(p, 0.0, h) if r < h]
+            found.append((roots[-1] if roots else h, h, c))
+    return sorted(found, key=lambda f: f[0])

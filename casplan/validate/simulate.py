@@ -20,22 +20,27 @@ from ..plan import Plan
 from ..task.expr import (Compare, Condition, DurationVar, Fluent, Op, compare_values,
                          comparisons_of, fluents_of, make_and)
 from ..task.model import TOTAL_TIME, Effect, Task
-from .conditions import (SLACK, Undefined, holds, holds_if_defined, ieee_divide, value,
-                         violated_part)
+from .conditions import (SLACK, STRICT_SLACK, Undefined, holds, holds_if_defined, ieee_divide,
+                         strict_compare, val_compare, value, violated_part)
 from .flow import Flow, bind_duration
 from .happenings import Happening, Snap, happenings
 from .mutex import Member, find_conflict
 from .report import Report, TraceEntry, format_time, format_value
 from .search import first_interval, first_true, first_violation
+from .triggers import Changes, offered
 
 MAX_SWITCHES = 10_000      # events and process switches between two happenings
 
 
-def validate(task: Task, plan: Plan, tolerance: float = 0.01) -> Report:
+def validate(task: Task, plan: Plan, tolerance: float = 0.01, strict: bool = False) -> Report:
     """Check ``plan`` against ``task``; ``tolerance`` is VAL's ``-t``: snaps closer
-    than a tenth of it form one happening. CasplanError if a step names no action
-    of the task or a durative step has no duration."""
-    return Simulation(task).run(plan, happenings(task, plan, tolerance))
+    than a tenth of it form one happening, and a linear invariant may be off by
+    that tenth at the ends of an interval. ``strict``: what the plan requires
+    (preconditions, durations, invariants, the goal) must hold without any of
+    VAL's slack; events and processes still switch as in VAL. CasplanError if
+    a step names no action of the task or a durative step has no duration."""
+    return Simulation(task, 0.0 if strict else tolerance / 10, strict).run(
+        plan, happenings(task, plan, tolerance))
 
 
 class Failure(Exception):
@@ -45,8 +50,11 @@ class Failure(Exception):
 
 
 class Simulation:
-    def __init__(self, task: Task):
+    def __init__(self, task: Task, accuracy: float = 0.001, strict: bool = False):
         self.task = task
+        self.accuracy = accuracy                    # VAL's, for invariants along flows
+        self.slack = STRICT_SLACK if strict else SLACK      # of what the plan requires
+        self.compare = strict_compare if strict else val_compare
         self.atoms = set(task.init_true)
         self.values: dict[Fluent, float] = {f: float(v) for f, v in task.init_values.items()}
         self.time: Fraction | float = Fraction(0)   # exact at happenings
@@ -66,11 +74,11 @@ class Simulation:
             self.check_global_invariants()
             for happening in points:
                 self.advance(happening.time)
-                self.apply(happening)
-                self.settle()
+                self.settle(self.apply(happening))
                 self.check_global_invariants()
-            if not holds(self.task.goal, self.atoms, self.values):
-                part = violated_part(self.task.goal, self.atoms, self.values)
+            if not holds(self.task.goal, self.atoms, self.values, compare=self.compare):
+                part = violated_part(self.task.goal, self.atoms, self.values,
+                                     compare=self.compare)
                 self.fail("goal-not-satisfied",
                           f"the goal is not satisfied at the end of the plan (time "
                           f"{format_time(self.time)}): {self.explain(part)} is false",
@@ -103,31 +111,33 @@ class Simulation:
             self.switched.clear()
         self.time = time
 
-    def apply(self, happening: Happening) -> None:
-        """Check and apply the snaps of one happening."""
+    def apply(self, happening: Happening) -> Changes:
+        """Check and apply the snaps of one happening; what they changed."""
         self.move_to(happening.time)
         for snap in happening.snaps:
             self.check_snap(snap)
-        self.apply_together([self.member(s) for s in happening.snaps],
-                            [(s.effect, s.duration) for s in happening.snaps])
+        changes = self.apply_together([self.member(s) for s in happening.snaps],
+                                      [(s.effect, s.duration) for s in happening.snaps])
         for snap in happening.snaps:
             if snap.kind == "start":
                 self.running[snap.step] = snap
             elif snap.kind == "end":
                 self.running.pop(snap.step, None)
         self.record("happening", tuple(s.name for s in happening.snaps))
+        return changes
 
     def check_snap(self, snap: Snap) -> None:
         duration = None if snap.duration is None else float(snap.duration)
-        if not holds(snap.precondition, self.atoms, self.values, duration):
-            part = violated_part(snap.precondition, self.atoms, self.values, duration)
+        if not holds(snap.precondition, self.atoms, self.values, duration, self.compare):
+            part = violated_part(snap.precondition, self.atoms, self.values, duration,
+                                 self.compare)
             self.fail("precondition",
                       f"the condition {self.explain(part)} of {snap.name} is false at time "
                       f"{format_time(self.time)}", condition=part, source=snap.name)
         if snap.kind == "start":
             for constraint in snap.op.duration:
                 bound = value(constraint.value, self.values)
-                if not compare_values(constraint.op, duration, bound, SLACK):
+                if not compare_values(constraint.op, duration, bound, self.slack):
                     self.fail("duration",
                               f"the duration {format_value(snap.duration)} of {snap.name} "
                               f"violates {constraint} = {format_value(bound)} at time "
@@ -144,8 +154,9 @@ class Simulation:
         return Member(snap.name, reads, snap.effect)
 
     def apply_together(self, members: list[Member],
-                       effects: list[tuple[Effect, Fraction | None]]) -> None:
-        """Apply simultaneous effects, computed on the state before any of them."""
+                       effects: list[tuple[Effect, Fraction | None]]) -> Changes:
+        """Apply simultaneous effects, computed on the state before any of them;
+        what they changed."""
         conflict = find_conflict(members)
         if conflict is not None:
             self.fail("mutex", f"at time {format_time(self.time)}, {conflict.describe()}",
@@ -155,6 +166,8 @@ class Simulation:
             d = None if duration is None else float(duration)
             for a in effect.numeric:
                 updates.append((a.op, a.fluent, value(a.value, self.values, d)))
+        atoms = set(self.atoms)
+        values = dict(self.values)
         for effect, _ in effects:
             self.atoms.difference_update(effect.delete)
         for effect, _ in effects:
@@ -167,25 +180,60 @@ class Simulation:
             self.values[fluent] = {"increase": old + amount, "decrease": old - amount,
                                    "scale-up": old * amount,
                                    "scale-down": ieee_divide(old, amount)}[op]
+        return Changes(frozenset(f for _, f, _ in updates if values.get(f) != self.values[f]),
+                       frozenset(atoms ^ self.atoms))
 
-    def settle(self) -> None:
-        """Fire the enabled events, in rounds, then start and stop processes."""
+    def settle(self, changes: Changes | None = None) -> None:
+        """Fire the enabled events, in rounds, then start and stop processes.
+        After a planned happening (its ``changes``), each event fired and each
+        process started must not be one that VAL may or may not consider
+        (triggers.py)."""
         events = self.task.events
         while True:
             fired = [e for e in events if holds_if_defined(e.precondition, self.atoms, self.values)]
             if not fired:
                 break
-            self.fire(fired)
+            if changes is not None:
+                self.reject_maybe([e for e in fired if offered(e.precondition, changes,
+                                                               self.atoms) == "maybe"],
+                                  changes, "fire the event")
+            changed = self.fire(fired)
+            if changes is not None:
+                changes = changed
+        maybe = []
+        if changes is not None:
+            maybe = [p for p in self.task.processes if p not in self.active and
+                     holds_if_defined(p.precondition, self.atoms, self.values) and
+                     offered(p.precondition, changes, self.atoms) == "maybe"]
         self.update_processes()
+        if maybe:
+            # VAL still starts at once, from the flow that follows, one whose
+            # condition compares a fluent that changes there
+            changing = set(self.derivatives(exclude=maybe))
+            self.reject_maybe([p for p in maybe if not any(
+                fluents_of(c.difference()) & changing for c in comparisons_of(p.precondition))],
+                changes, "start the process")
 
-    def fire(self, fired: list) -> None:
+    def reject_maybe(self, left_out: list, changes: Changes, what: str) -> None:
+        """Fail on the first of ``left_out``: events to fire or processes to
+        start after ``changes`` that VAL may leave out."""
+        for x in left_out:
+            names = sorted({str(f) for f in changes.fluents}) + sorted(str(a) for a in changes.atoms)
+            self.fail("val-trigger",
+                      f"at time {format_time(self.time)}, VAL may not {what} ({x.name}): its "
+                      f"condition {x.precondition} holds after changes to "
+                      f"{', '.join(names)}, and where a happening changes several instances "
+                      "of a function, VAL considers those of one instance only",
+                      condition=x.precondition, source=f"({x.name})")
+
+    def fire(self, fired: list) -> Changes:
         for e in fired:
             if e in self.fired:
                 self.fail("event-twice", f"the event ({e.name}) would fire a second time at "
                           f"time {format_time(self.time)}", condition=e.precondition,
                           source=f"({e.name})")
-        self.apply_together([Member(f"({e.name})", e.precondition, e.effect) for e in fired],
-                            [(e.effect, None) for e in fired])
+        changes = self.apply_together([Member(f"({e.name})", e.precondition, e.effect)
+                                       for e in fired], [(e.effect, None) for e in fired])
         self.fired.update(fired)
         self.record("events", tuple(f"({e.name})" for e in fired))
         for e in fired:
@@ -194,6 +242,7 @@ class Simulation:
                           f"precondition {e.precondition} at time {format_time(self.time)}, "
                           "so it would fire again at the same instant",
                           condition=e.precondition, source=f"({e.name})")
+        return changes
 
     def update_processes(self) -> None:
         for p in self.task.processes:
@@ -210,12 +259,16 @@ class Simulation:
 
     # ------------------------------------------------------------------ continuous change
 
-    def derivatives(self) -> dict:
+    def derivatives(self, exclude=()) -> dict:
+        """The total rate of each changing fluent (leaving out the processes in
+        ``exclude``)."""
         parts: dict[Fluent, list] = {}
         for snap in self.running.values():
             for rate in snap.op.rates:
                 parts.setdefault(rate.fluent, []).append(bind_duration(rate.rate, snap.duration))
         for process in self.active:
+            if process in exclude:
+                continue
             for rate in process.rates:
                 parts.setdefault(rate.fluent, []).append(rate.rate)
         return {f: ps[0] if len(ps) == 1 else Op("+", tuple(ps)) for f, ps in parts.items()}
@@ -249,13 +302,21 @@ class Simulation:
         """The first instant in [0, horizon) at which events fire or processes start
         or stop, with those events and processes."""
         events, processes = [], []
-        if flow.changing:
+        changing = set(flow.changing)
+        if changing:
             for e in self.task.events:
                 t = first_true(e.precondition, self.atoms, flow, horizon)
                 if t is not None:
                     events.append((t, e))
             for p in self.task.processes:
                 t = first_interval(p.precondition, self.atoms, flow, horizon, p not in self.active)
+                if t == 0 and p in self.switched and any(
+                        fluents_of(c.difference()) & changing for c in comparisons_of(p.precondition)):
+                    self.fail("execution-failed",
+                              f"at time {format_time(self.time)} the process ({p.name}) switches "
+                              f"{'on' if p in self.active else 'off'} and, as it does, its "
+                              "condition changes back: VAL switches it on and off again "
+                              "without end", source=f"({p.name})")
                 if t is not None and not (t == 0 and p in self.switched):
                     processes.append((t, p))
         if not events and not processes:
@@ -273,7 +334,8 @@ class Simulation:
             return
         start = float(self.time)
         for source, condition in self.invariants():
-            found = first_violation(condition, self.atoms, flow, end)
+            found = first_violation(condition, self.atoms, flow, end, self.accuracy,
+                                    self.compare)
             if found is None:
                 continue
             t, witness, part = found
@@ -293,8 +355,9 @@ class Simulation:
 
     def check_global_invariants(self) -> None:
         for inv in self.task.invariants:
-            if not holds(inv.condition, self.atoms, self.values):
-                part = violated_part(inv.condition, self.atoms, self.values)
+            if not holds(inv.condition, self.atoms, self.values, compare=self.compare):
+                part = violated_part(inv.condition, self.atoms, self.values,
+                                     compare=self.compare)
                 self.fail("invariant", f"the invariant {self.explain(part)} of {inv.name} is "
                           f"false at time {format_time(self.time)}", condition=part,
                           source=inv.name)
