@@ -53,7 +53,9 @@ class TraceEntry:
 @record
 class Report:
     """``valid`` plus, for a failure, VAL's reason ``category`` (goal-not-satisfied,
-    precondition, duration, invariant, mutex, event-twice, undefined-value), the
+    precondition, duration, invariant, mutex, event-twice, undefined-value,
+    execution-failed; and val-trigger, where VAL may not start a process or
+    fire an event that PDDL+ starts or fires, casplan/validate/triggers.py), the
     ``time`` of the failing happening, the violated ``condition``, its
     ``source`` (action, event, invariant), the fluent values there (``state``)
     and, for a condition that fails between happenings, the ``interval`` checked
