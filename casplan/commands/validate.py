@@ -5,6 +5,7 @@ violation. Exit status 0 valid, 1 invalid, 2 unusable input."""
 from __future__ import annotations
 
 import json
+import sys
 
 from . import positive_number
 
@@ -25,11 +26,12 @@ def configure(parser) -> None:
 
 def run(args) -> int:
     from ..errors import CasplanError
+    from ..pddl.reader import shown_path
     from ..task import load_task
-    from ..validate import read_plan, validate
+    from ..validate import read_plan_file, validate
     try:
         task = load_task(args.domain, args.problem)
-        plan = read_plan(args.plan, task)
+        plan = read_plan_file(args.plan, task)     # a path, whatever it holds: plan(1).txt
     except CasplanError as error:
         if not args.json:
             raise
@@ -44,4 +46,6 @@ def run(args) -> int:
         print(json.dumps(data, indent=2))
     else:
         print(report.format(verbose=args.verbose))
+        if report.verdict == "error":       # status 2: the input is unusable, said on stderr
+            print(f"{shown_path(args.problem)}: error: {report.message}", file=sys.stderr)
     return {"valid": 0, "invalid": 1}.get(report.verdict, 2)

@@ -18,7 +18,7 @@ from ..task.model import DurativeAction, Effect, Task
 from .cascades import refiring
 from .conditions import ConditionFacts, Linear
 from .flows import MAX_COPIES, FlowModel, encode_flows
-from .interference import mutex_pairs
+from .interference import interference_facts
 from .names import INT_LIMIT, Names, rational
 from .overlap import overlapping
 from .specialise import defined_names, parts, specialised
@@ -244,7 +244,7 @@ class _FactWriter:
         watched = frozenset(f.name for x in (*task.processes, *task.events)
                             for c in comparisons_of(x.precondition)
                             for f in fluents_of(c.left) | fluents_of(c.right))
-        out.extend(f"mutex({a},{b})." for a, b in mutex_pairs(happenings, watched))
+        out.extend(interference_facts(happenings, watched))
         ordered = self.options.symmetry and self.symmetry(mentions)
         if self.options.variant == "heur":
             out.append("% happenings every plan needs, applicable initially")
