@@ -8,7 +8,9 @@ inside a step, the step is expanded at that instant (new numeric variables for
 the fluents there, the condition as a constraint on them); where the plan
 relied on discretised flows, their sub-steps are made finer; otherwise the
 candidate is forbidden; and the horizon is solved again (casplan/encode/
-expansion.py). No plan at a horizon means the next one is tried.
+expansion.py). No plan at a horizon means the next one is tried. The semantics
+(casplan/semantics.py) is the encoding's and the validator's alike: under
+``exact`` the last step of a plan may be a wait, whose end is the plan's end.
 
 A plan is returned only with a text that is valid as it reads: times printed
 in decimal are rounded, and a plan that met a condition exactly (a tank filled
@@ -28,6 +30,7 @@ from .encode.objective import Objective, objective
 from .errors import UnsupportedError
 from .plan import Plan, PlanStep
 from .record import field, record
+from .semantics import SEMANTICS, VAL, Semantics, semantics as semantics_named
 from .task.expr import evaluate
 from .task.model import TOTAL_TIME, DurativeAction, Task
 from .validate import validate
@@ -49,6 +52,7 @@ class PlannerOptions:
     statistics: bool = True          # solver statistics per horizon (about 0.5 ms each)
     optimise: bool = False           # go on for plans with a better metric (total-time if none)
     threads: int = 1                 # clingo's solver threads (a portfolio of configurations)
+    semantics: str = "val"           # 'val' or 'exact' (casplan/semantics.py)
 
     def __post_init__(self) -> None:
         """ValueError for options that plan nothing (the command line refuses them
@@ -61,6 +65,8 @@ class PlannerOptions:
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and value > 0):
                 raise ValueError(f"PlannerOptions.{name} must be a positive number, got {value!r}")
+        if self.semantics not in SEMANTICS:
+            raise ValueError(f"PlannerOptions: unknown semantics {self.semantics!r}")
         if self.variant not in VARIANTS or self.solver not in ("lpx", "ezcsp"):
             raise ValueError(f"PlannerOptions: unknown variant {self.variant!r} or solver {self.solver!r}")
 
@@ -205,8 +211,11 @@ class _Search:
         self.deadline = Deadline(options.time_limit)
         self.times: dict[str, float] = {}
         started = time.perf_counter()
+        self.semantics = semantics_named(options.semantics)
         self.encoding = encode(task, Options(variant=options.variant,
                                              separation=Fraction(str(options.tolerance)),
+                                             slack=self.semantics.slack,
+                                             end_by_waiting=self.semantics.end_by_waiting,
                                              symmetry=options.symmetry,
                                              idle_tail=options.steps is not None or options.step > 1))
         self.times["encode"] = time.perf_counter() - started
@@ -260,10 +269,11 @@ class _Search:
                 return self.slack_only(*within_slack) if within_slack else None
             found = extract(self.encoding, answer)
             checked = time.perf_counter()
-            report = validate(self.task, found, self.options.tolerance)
+            report = validate(self.task, found, self.options.tolerance, self.semantics)
             text = printed = None
             if report.valid:
-                text, printed = printable(self.task, found, self.options.tolerance)
+                text, printed = printable(self.task, found, self.options.tolerance,
+                                          self.semantics)
             self.times["validate"] = self.times.get("validate", 0.0) + time.perf_counter() - checked
             if text is not None:
                 done = self.accepted(found, steps, report, answer, text)
@@ -346,10 +356,11 @@ class _Search:
         explaining = max(1.0, time.perf_counter() - deadline.began)
         if deadline.end is not None:
             explaining = min(explaining, deadline.left())
-        if self.task.processes and not deadline.passed() and \
-                self.solver.solve_ending_by_waiting(explaining):
+        if self.task.processes and not self.semantics.end_by_waiting and not deadline.passed() \
+                and self.solver.solve_ending_by_waiting(explaining):
             message += (f"; with {last} steps the goal is reached only by waiting after the last "
-                        "happening, and a PDDL+ plan ends at its last happening (as in VAL)")
+                        "happening, and a PDDL+ plan ends at its last happening (as in VAL; "
+                        "--semantics exact lets it end by waiting)")
         return self.result(None, "bound", last, message)
 
     def finish(self, best: Result, optimality: str) -> Result:
@@ -396,7 +407,8 @@ def extract(encoding: Encoding, answer) -> Plan:
     """The timed plan of an answer set: planned happenings at the end times of
     their steps; each copy of a durative action lasts from its start to its own
     end (``ends(D,S,T)``: the copy started at step S ends at step T; copies
-    that overlap end in any order)."""
+    that overlap end in any order). Where the plan may end by waiting, it ends
+    at the end of the last step, if that is after its last happening."""
     tend = {int(k[5:-1]): v for k, v in answer.values.items() if k.startswith("tend(")}
     steps = [PlanStep(tend[s], encoding.operators[str(h)].name) for h, s in answer.occurs()
              if str(h) in encoding.operators]
@@ -405,25 +417,31 @@ def extract(encoding: Encoding, answer) -> Plan:
             term, start, end = str(atom.arguments[0]), atom.arguments[1].number, atom.arguments[2].number
             op: DurativeAction = encoding.operators[term]
             steps.append(PlanStep(tend[start], op.name, tend[end] - tend[start]))
-    return Plan(tuple(sorted(steps, key=lambda p: (p.time, p.name))))
+    found = Plan(tuple(sorted(steps, key=lambda p: (p.time, p.name))))
+    if encoding.options.end_by_waiting and tend[max(tend)] > found.makespan():
+        return Plan(found.steps, tend[max(tend)])
+    return found
 
 
-def printable(task: Task, plan: Plan, tolerance: float):
-    """How ``plan`` (valid) fares once printed: ``(text, None)``, a text valid as
-    it reads and without VAL's slack; ``(text, report)``, one valid only within
-    that slack, with the strict validator's report; ``(None, report)``, none
-    valid (its validity hinged on exact rational times), with the report of
-    the printed plan."""
+def printable(task: Task, plan: Plan, tolerance: float, semantics: Semantics = VAL):
+    """How ``plan`` (valid under ``semantics``) fares once printed: ``(text,
+    None)``, a text valid as it reads and without the semantics' slack; ``(text,
+    report)``, one valid only within that slack, with the strict validator's
+    report; ``(None, report)``, none valid (its validity hinged on exact
+    rational times), with the report of the printed plan."""
     from .validate import read_plan
     within_slack = None
     for text in (format_plan(plan), plan.format(12)):
-        written = read_plan(text, task)
-        if _steps(written) == _steps(plan) or validate(task, written, tolerance).valid:
-            strict = validate(task, written, tolerance, strict=True)
+        written = read_plan(text, task, semantics=semantics)
+        if (_steps(written) == _steps(plan) and written.end == plan.end) or \
+                validate(task, written, tolerance, semantics).valid:
+            strict = validate(task, written, tolerance, semantics, strict=True)
             if strict.valid:
                 return text, None
             within_slack = within_slack or (text, strict)
-    return within_slack or (None, validate(task, read_plan(format_plan(plan), task), tolerance))
+    return within_slack or (None, validate(task, read_plan(format_plan(plan), task,
+                                                           semantics=semantics),
+                                           tolerance, semantics))
 
 
 def _steps(plan: Plan) -> list[tuple]:
@@ -438,5 +456,6 @@ def format_plan(plan: Plan) -> str:
             if (x * 10**d).denominator == 1:
                 return d
         return 9
-    d = max((digits(v) for s in plan.steps for v in (s.time, s.duration or Fraction(0))), default=3)
+    times = [v for s in plan.steps for v in (s.time, s.duration or Fraction(0))]
+    d = max((digits(v) for v in times + [plan.end or Fraction(0)]), default=3)
     return plan.format(d)

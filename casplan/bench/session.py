@@ -52,16 +52,18 @@ class Planner:
 
 
 def casplan_planner(casplan_command: str, mode: str, steps: int | None,
-                    optimise_within: float | None = None) -> Planner:
-    """``casplan plan`` in the session's mode; with ``--json`` when that casplan has it,
-    for the horizon it reached; with ``--optimise`` and a time limit of its own of
-    ``optimise_within`` seconds when given (it then ends with its best plan,
+                    optimise_within: float | None = None, semantics: str = "val") -> Planner:
+    """``casplan plan`` in the session's mode and semantics; with ``--json`` when that
+    casplan has it, for the horizon it reached; with ``--optimise`` and a time limit of
+    its own of ``optimise_within`` seconds when given (it then ends with its best plan,
     before the session's limit would kill it)."""
     if mode == "fixed" and steps is None:
         raise CasplanError("--mode fixed needs --steps K (the horizon of every run)")
     args = f" --steps {steps}" if mode == "fixed" else f" --max-steps {steps}" if steps else ""
     if optimise_within is not None:
         args += f" --optimise --time-limit {optimise_within:g}"
+    if semantics != "val":
+        args += f" --semantics {semantics}"
     try:
         help_text = subprocess.run(f"{casplan_command} plan --help", shell=True, capture_output=True,
                                    text=True, env=own_environment(), timeout=60).stdout
@@ -109,6 +111,7 @@ class Settings:
     give_up: int = 0               # after this many timeouts in a folder, skip its later problems
     budget: float | None = None    # seconds for the whole session; later runs are skipped
     optimise: bool = False         # casplan runs with --optimise
+    semantics: str = "val"         # how casplan plans and every plan is judged (casplan/semantics.py)
 
 
 @dataclass(frozen=True)
@@ -130,6 +133,7 @@ class Run:
     reason: str = ""               # why it is not a validated plan, in one line
     first_metric: float | None = None   # with --optimise: the metric of casplan's first plan
     optimality: str = ""           # with --optimise: what casplan proved about its last plan
+    has_metric: bool = True        # False: the problem has none (casplan's JSON says so)
 
     @property
     def validated(self) -> bool:
@@ -271,7 +275,7 @@ def execute(instance: Instance, planner: Planner, settings: Settings, vocabulary
                 env=own_environment() if planner.is_casplan else None)
     stdout = out.read_text(errors="replace")
     stderr = err.read_text(errors="replace")
-    found = extract(stdout, vocabulary)
+    found = extract(stdout, vocabulary, settings.semantics != "val")
     status = _status(m, found, planner.is_casplan)
     common = dict(family=instance.family, instance=instance.name, planner=planner.name,
                   mode=settings.mode, status=status, wall=round(m.wall, 3),
@@ -283,21 +287,26 @@ def execute(instance: Instance, planner: Planner, settings: Settings, vocabulary
     plan = found.plan()
     plan_file = _log(base, "plan")
     plan_file.write_text(found.text())
-    verdict, metric, reason = _validate(plan_file, base, instance, settings)
+    verdict, metric, reason = _validate(plan_file, base, instance, settings, planner.is_casplan)
     horizon = found.horizon
     if horizon is None and planner.is_casplan and settings.mode == "fixed":
         horizon = settings.steps
     return Run(**common, verdict=verdict, horizon=horizon, plan_length=len(plan.steps),
                makespan=float(plan.makespan()), metric=metric, reason=reason,
-               first_metric=found.first_metric, optimality=found.optimality)
+               first_metric=found.first_metric, optimality=found.optimality,
+               has_metric=found.has_metric)
 
 
-def _validate(plan_file: Path, base: Path, instance: Instance,
-              settings: Settings) -> tuple[str, float | None, str]:
-    """The validation step in its own process: (verdict, metric, reason)."""
+def _validate(plan_file: Path, base: Path, instance: Instance, settings: Settings,
+              is_casplan: bool = True) -> tuple[str, float | None, str]:
+    """The validation step in its own process: (verdict, metric, reason). A
+    peer's actions at one instant are sequenced under exact semantics
+    (casplan.bench.check)."""
     q = shlex.quote
+    semantics = settings.semantics if is_casplan or settings.semantics == "val" \
+        else f"{settings.semantics} sequenced"
     command = (f"{q(sys.executable)} -m casplan.bench.check {q(str(instance.domain))} "
-               f"{q(str(instance.problem))} {q(str(plan_file))} {settings.tolerance}")
+               f"{q(str(instance.problem))} {q(str(plan_file))} {settings.tolerance} {semantics}")
     out, err = _log(base, "check.stdout"), _log(base, "check.stderr")
     m = measure(command, out, err, settings.time_limit, env=own_environment())
     stdout = out.read_text(errors="replace")

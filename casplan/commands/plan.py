@@ -51,6 +51,11 @@ def configure(parser) -> None:
     parser.add_argument("--tolerance", type=positive_number, default=0.01, metavar="T",
                         help="VAL's -t: the plan is validated with it and interfering happenings "
                              "are at least T apart (default 0.01)")
+    parser.add_argument("--semantics", choices=("val", "exact"), default="val",
+                        help="val: VAL's reading (comparisons within 1e-4, the plan ends at its "
+                             "last happening; default); exact: comparisons exact, the plan may "
+                             "end by waiting (its last line 'T: @PlanEND'), as ENHSP and Patty "
+                             "read their models")
     parser.add_argument("--no-symmetry", action="store_true",
                         help="do not order interchangeable objects")
     parser.add_argument("--optimise", "--optimize", action="store_true",
@@ -90,7 +95,8 @@ def run(args) -> int:
                              steps=args.steps, max_steps=args.max_steps, step=args.step,
                              time_limit=left, tolerance=args.tolerance,
                              symmetry=not args.no_symmetry, statistics=args.stats or args.json,
-                             optimise=args.optimise, threads=args.threads)
+                             optimise=args.optimise, threads=args.threads,
+                             semantics=args.semantics)
 
     def progress(p) -> None:
         if args.quiet:
@@ -151,9 +157,11 @@ def run(args) -> int:
     if failure:
         raise failure
     if args.plot and text is not None:
+        from ..semantics import semantics
         from ..validate import read_plan
         from .plot import draw
-        draw(task, read_plan(text, task), args.tolerance, args.plot)
+        draw(task, read_plan(text, task, semantics=semantics(args.semantics)), args.tolerance,
+             args.plot)
     return 0 if text is not None else 1
 
 

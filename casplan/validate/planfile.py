@@ -3,7 +3,10 @@
     ; a comment
     0.000: (generate gen) [1000.000]
     990:   (refuel gen tank1) [10]
+    1000:  @PlanEND
 
+The last line ``T: @PlanEND`` says that the plan ends at ``T`` by waiting
+after its last happening; only ``--semantics exact`` allows it.
 Times and durations are kept as the exact rationals of their decimal text.
 Unlike VAL, which silently drops a line it cannot read together with every line
 after it, any line that is not a plan step is an error here: a truncated plan
@@ -17,38 +20,66 @@ import re
 from ..errors import CasplanError, warn
 from ..pddl.reader import MAX_NAME, read_source, shown_path
 from ..plan import Plan, PlanStep
+from ..semantics import VAL, Semantics
 from ..task.expr import decimal
 from ..task.model import DurativeAction, Task
 
 _NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
+_END = re.compile(rf"\s*(?P<time>{_NUMBER.pattern})\s*:\s*(?P<mark>@PlanEND)\s*", re.IGNORECASE)
 
 
-def read_plan(source: str | os.PathLike, task: Task, name: str | None = None) -> Plan:
+def read_plan(source: str | os.PathLike, task: Task, name: str | None = None,
+              semantics: Semantics = VAL) -> Plan:
     """The plan in ``source``: the plan text itself when it is a str holding a
     newline or a parenthesis, or is blank; otherwise the path of a plan file
     (see ``read_plan_file``). Every step must name an action of ``task`` with
-    the right arguments; CasplanError otherwise, with the location ``plan:line:col``."""
+    the right arguments, and an end line ``T: @PlanEND`` comes last and only
+    where ``semantics`` lets a plan end by waiting; CasplanError otherwise,
+    with the location ``plan:line:col``."""
     if isinstance(source, os.PathLike) or not _looks_like_text(source):
-        return read_plan_file(source, task)
-    return _steps(source, name or "plan", task)
+        return read_plan_file(source, task, semantics)
+    return _steps(source, name or "plan", task, semantics)
 
 
-def read_plan_file(path: str | os.PathLike, task: Task) -> Plan:
+def read_plan_file(path: str | os.PathLike, task: Task, semantics: Semantics = VAL) -> Plan:
     """The plan in the file at ``path``, whatever the path looks like (the
     command line's ``plan(1).txt`` or ' ' are paths too)."""
     text = read_source(path, "the plan")
     if not text.strip():        # a planner that crashed leaves such a file
         warn("empty plan file: it is validated as the plan of no steps", shown_path(path))
-    return _steps(text, shown_path(path), task)
+    return _steps(text, shown_path(path), task, semantics)
 
 
-def _steps(text: str, name: str, task: Task) -> Plan:
+def _steps(text: str, name: str, task: Task, semantics: Semantics) -> Plan:
     steps = []
+    end = None
     for number, line in enumerate(text.splitlines(), start=1):
         content = line.split(";", 1)[0]
-        if content.strip():
+        if not content.strip():
+            continue
+        if end is not None:
+            raise CasplanError("nothing may follow the end of the plan (@PlanEND)",
+                               f"{name}:{number}:{len(content) - len(content.lstrip()) + 1}")
+        marked = _END.fullmatch(content)
+        if marked is None:
             steps.append(_read_step(content, number, name, task))
-    return Plan(tuple(steps))
+        else:
+            end = _end(marked, semantics, f"{name}:{number}")
+    return Plan(tuple(steps), end)
+
+
+def _end(marked: re.Match, semantics: Semantics, where: str):
+    """The time of an end line ``T: @PlanEND``, if ``semantics`` allows one."""
+    if not semantics.end_by_waiting:
+        raise CasplanError(f"the plan states its end (@PlanEND), which --semantics "
+                           f"{semantics.name} does not allow: a plan ends at its last "
+                           "happening (use --semantics exact for plans that end by waiting)",
+                           f"{where}:{marked.start('mark') + 1}")
+    try:
+        return decimal(marked["time"])
+    except ValueError as problem:
+        raise CasplanError(f"the time {marked['time'][:30]} is {problem}",
+                           f"{where}:{marked.start('time') + 1}") from None
 
 
 def _looks_like_text(source: str) -> bool:

@@ -10,19 +10,26 @@ actions and the task's global invariants must hold throughout. At a happening,
 every member's condition is checked in the same state, the members must not
 interfere (``mutex``), and their effects are applied together; then events fire
 in cascade until none is enabled, an event never firing twice at one instant.
-The plan ends at its last happening, where the goal must hold.
+The plan ends at its last happening, where the goal must hold; under exact
+semantics a plan may state a later end (``T: @PlanEND``), up to which the world
+evolves further, and the goal is checked there, after the events at ``T``.
+Comparisons at points are decided as the semantics says (``comparer``), and
+under exact semantics the events that the evolution enables just at a
+happening fire before it.
 """
 from __future__ import annotations
 
 from fractions import Fraction
 
+from ..errors import CasplanError
 from ..limits import checkpoint
 from ..plan import Plan
-from ..task.expr import (Compare, Condition, DurationVar, Fluent, Op, compare_values,
+from ..semantics import VAL, Semantics
+from ..task.expr import (Compare, Condition, DurationVar, Fluent, Op,
                          comparisons_of, fluents_of, make_and)
 from ..task.model import TOTAL_TIME, Effect, Task
-from .conditions import (SLACK, STRICT_SLACK, Undefined, holds, holds_if_defined, ieee_divide,
-                         strict_compare, val_compare, value, violated_part)
+from .conditions import (Undefined, comparer, exact_compare, holds, holds_if_defined,
+                         ieee_divide, value, violated_part)
 from .flow import Flow, bind_duration
 from .happenings import Happening, Snap, happenings
 from .mutex import Member, find_conflict
@@ -33,15 +40,29 @@ from .triggers import Changes, offered
 MAX_SWITCHES = 10_000      # events and process switches between two happenings
 
 
-def validate(task: Task, plan: Plan, tolerance: float = 0.01, strict: bool = False) -> Report:
-    """Check ``plan`` against ``task``; ``tolerance`` is VAL's ``-t``: snaps closer
-    than a tenth of it form one happening, and a linear invariant may be off by
-    that tenth at the ends of an interval. ``strict``: what the plan requires
-    (preconditions, durations, invariants, the goal) must hold without any of
-    VAL's slack; events and processes still switch as in VAL. CasplanError if
-    a step names no action of the task or a durative step has no duration."""
-    return Simulation(task, 0.0 if strict else tolerance / 10, strict).run(
-        plan, happenings(task, plan, tolerance))
+def validate(task: Task, plan: Plan, tolerance: float = 0.01,
+             semantics: Semantics = VAL, strict: bool = False) -> Report:
+    """Check ``plan`` against ``task`` under ``semantics``; ``tolerance`` is VAL's
+    ``-t``: snaps closer than a tenth of it form one happening, and (under VAL's
+    semantics) a linear invariant may be off by that tenth at the ends of an
+    interval. ``strict``: what the plan requires (preconditions, durations,
+    invariants, the goal) must hold exactly, without the semantics' slack;
+    events and processes still switch as the semantics says. CasplanError if a
+    step names no action of the task or a durative step has no duration, or if
+    the plan states an end (``@PlanEND``) that the semantics does not allow or
+    that comes before its last happening."""
+    points = happenings(task, plan, tolerance)
+    if plan.end is not None:
+        if not semantics.end_by_waiting:
+            raise CasplanError(f"the plan states its end (@PlanEND), which --semantics "
+                               f"{semantics.name} does not allow: its plans end at their "
+                               "last happening (--semantics exact allows it)")
+        last = max((p.time for p in points), default=Fraction(0))
+        if plan.end < last:
+            raise CasplanError(f"the plan ends (@PlanEND) at {format_time(plan.end)}, before "
+                               f"its last happening at {format_time(last)}")
+    accuracy = tolerance / 10 if semantics.slack and not strict else 0.0
+    return Simulation(task, semantics, accuracy, strict).run(plan, points)
 
 
 class Failure(Exception):
@@ -51,11 +72,14 @@ class Failure(Exception):
 
 
 class Simulation:
-    def __init__(self, task: Task, accuracy: float = 0.001, strict: bool = False):
+    def __init__(self, task: Task, semantics: Semantics = VAL, accuracy: float = 0.001,
+                 strict: bool = False):
         self.task = task
+        self.compare = comparer(semantics)                  # of events and processes
+        self.require = exact_compare if strict else self.compare   # of what the plan requires
+        self.semantics = semantics
         self.accuracy = accuracy                    # VAL's, for invariants along flows
-        self.slack = STRICT_SLACK if strict else SLACK      # of what the plan requires
-        self.compare = strict_compare if strict else val_compare
+        self.strict = strict
         self.atoms = set(task.init_true)
         self.values: dict[Fluent, float] = {f: float(v) for f, v in task.init_values.items()}
         self.time: Fraction | float = Fraction(0)   # exact at happenings
@@ -75,11 +99,18 @@ class Simulation:
             self.check_global_invariants()
             for happening in points:
                 self.advance(happening.time)
+                if self.semantics.events_first:
+                    self.settle()
                 self.settle(self.apply(happening))
                 self.check_global_invariants()
-            if not holds(self.task.goal, self.atoms, self.values, compare=self.compare):
-                part = violated_part(self.task.goal, self.atoms, self.values,
-                                     compare=self.compare)
+            if plan.end is not None:
+                self.advance(plan.end)
+                self.move_to(plan.end)
+                self.settle()
+                self.check_global_invariants()
+                self.record("plan end", ())
+            if not self.holds(self.task.goal):
+                part = self.violated(self.task.goal)
                 self.fail("goal-not-satisfied",
                           f"the goal is not satisfied at the end of the plan (time "
                           f"{format_time(self.time)}): {self.explain(part)} is false",
@@ -129,16 +160,15 @@ class Simulation:
 
     def check_snap(self, snap: Snap) -> None:
         duration = None if snap.duration is None else float(snap.duration)
-        if not holds(snap.precondition, self.atoms, self.values, duration, self.compare):
-            part = violated_part(snap.precondition, self.atoms, self.values, duration,
-                                 self.compare)
+        if not self.holds(snap.precondition, duration):
+            part = self.violated(snap.precondition, duration)
             self.fail("precondition",
                       f"the condition {self.explain(part)} of {snap.name} is false at time "
                       f"{format_time(self.time)}", condition=part, source=snap.name)
         if snap.kind == "start":
             for constraint in snap.op.duration:
                 bound = value(constraint.value, self.values)
-                if not compare_values(constraint.op, duration, bound, self.slack):
+                if not self.require(constraint, duration, bound):
                     self.fail("duration",
                               f"the duration {format_value(snap.duration)} of {snap.name} "
                               f"violates {constraint} = {format_value(bound)} at time "
@@ -191,7 +221,7 @@ class Simulation:
         (triggers.py)."""
         events = self.task.events
         while True:
-            fired = [e for e in events if holds_if_defined(e.precondition, self.atoms, self.values)]
+            fired = [e for e in events if self.triggered(e.precondition)]
             if not fired:
                 break
             if changes is not None:
@@ -204,7 +234,7 @@ class Simulation:
         maybe = []
         if changes is not None:
             maybe = [p for p in self.task.processes if p not in self.active and
-                     holds_if_defined(p.precondition, self.atoms, self.values) and
+                     self.triggered(p.precondition) and
                      offered(p.precondition, changes, self.atoms) == "maybe"]
         self.update_processes()
         if maybe:
@@ -238,7 +268,7 @@ class Simulation:
         self.fired.update(fired)
         self.record("events", tuple(f"({e.name})" for e in fired))
         for e in fired:
-            if holds_if_defined(e.precondition, self.atoms, self.values):
+            if self.triggered(e.precondition):
                 self.fail("event-twice", f"the event ({e.name}) does not falsify its "
                           f"precondition {e.precondition} at time {format_time(self.time)}, "
                           "so it would fire again at the same instant",
@@ -248,7 +278,7 @@ class Simulation:
     def update_processes(self) -> None:
         for p in self.task.processes:
             if p not in self.switched:
-                self.switch(p, holds_if_defined(p.precondition, self.atoms, self.values))
+                self.switch(p, self.triggered(p.precondition))
 
     def switch(self, process, on: bool) -> None:
         if on and process not in self.active:
@@ -314,12 +344,13 @@ class Simulation:
         changing = set(flow.changing)
         for limit in flow.windows() if changing else ():
             for e in self.task.events:
-                t = first_true(e.precondition, self.atoms, flow, limit)
+                t = first_true(e.precondition, self.atoms, flow, limit, self.semantics)
                 if t is not None:
                     events.append((t, e))
             for p in self.task.processes:
-                t = first_interval(p.precondition, self.atoms, flow, limit, p not in self.active)
-                if t == 0 and p in self.switched and any(
+                t = first_interval(p.precondition, self.atoms, flow, limit, p not in self.active,
+                                   self.semantics)
+                if t == 0 and p in self.switched and self.semantics.slack and any(
                         fluents_of(c.difference()) & changing for c in comparisons_of(p.precondition)):
                     self.fail("execution-failed",
                               f"at time {format_time(self.time)} the process ({p.name}) switches "
@@ -345,8 +376,8 @@ class Simulation:
             return
         start = float(self.time)
         for source, condition in self.invariants():
-            found = first_violation(condition, self.atoms, flow, end, self.accuracy,
-                                    self.compare)
+            found = first_violation(condition, self.atoms, flow, end, self.semantics,
+                                    self.accuracy, self.strict)
             if found is None:
                 continue
             t, witness, part = found
@@ -366,12 +397,24 @@ class Simulation:
 
     def check_global_invariants(self) -> None:
         for inv in self.task.invariants:
-            if not holds(inv.condition, self.atoms, self.values, compare=self.compare):
-                part = violated_part(inv.condition, self.atoms, self.values,
-                                     compare=self.compare)
+            if not self.holds(inv.condition):
+                part = self.violated(inv.condition)
                 self.fail("invariant", f"the invariant {self.explain(part)} of {inv.name} is "
                           f"false at time {format_time(self.time)}", condition=part,
                           source=inv.name)
+
+    # ------------------------------------------------------------------ conditions
+
+    def holds(self, cond: Condition, duration: float | None = None) -> bool:
+        """Whether a condition the plan requires holds now."""
+        return holds(cond, self.atoms, self.values, duration, self.require)
+
+    def triggered(self, cond: Condition) -> bool:
+        """Whether the precondition of an event or process holds now."""
+        return holds_if_defined(cond, self.atoms, self.values, self.compare)
+
+    def violated(self, cond: Condition, duration: float | None = None) -> Condition:
+        return violated_part(cond, self.atoms, self.values, duration, self.require)
 
     # ------------------------------------------------------------------ reporting
 
