@@ -44,7 +44,7 @@ def test_the_printed_file_validates(tmp_path):
 
 
 def test_a_plan_with_no_room_is_printed_with_a_note():
-    """finish needs 30000 x = 10000 exactly, at x = 1/3: printed, the plan is
+    """finish needs 30000 x - 10000 = 0 exactly, at x = 1/3: printed, the plan is
     valid only within VAL's slack, and no plan has room."""
     task = load_task(EXACT / "domain.pddl", EXACT / "within-slack.pddl")
     result = plan(task, PlannerOptions(max_steps=3))
@@ -57,7 +57,7 @@ def test_a_plan_with_no_room_is_printed_with_a_note():
 
 
 def test_a_plan_that_breaks_once_printed_is_no_plan(tmp_path):
-    """With 3e9 x = 1e9 the printed plan misses by 1e-3, beyond VAL's slack:
+    """With 3e9 x - 1e9 = 0 the printed plan misses by 1e-3, beyond VAL's slack:
     status 1 and the reason, never status 2."""
     done = subprocess.run([sys.executable, "-m", "casplan", "plan", str(EXACT / "domain.pddl"),
                            str(EXACT / "beyond-slack.pddl"), "--max-steps", "3"],

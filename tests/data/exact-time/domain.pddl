@@ -1,7 +1,7 @@
 ; A clock that runs once started; the task can be done only when the clock
 ; reads exactly m/k (k x = m, both as <= and >=): a plan exists, but only with
 ; a time that no decimal gives exactly (m/k = 1/3 in the problems). Printed in
-; decimal, k x misses m by k times the rounding error: within VAL's slack
+; decimal, k x - m misses 0 by k times the rounding error: within VAL's slack
 ; (1e-4) for the smaller k, beyond it for the larger.
 (define (domain exact-time)
   (:requirements :typing :fluents :time)
@@ -17,5 +17,5 @@
     :effect (and (running) (not (idle))))
   (:action finish
     :parameters ()
-    :precondition (and (running) (>= (* (k) (x)) (m)) (<= (* (k) (x)) (m)))
+    :precondition (and (running) (>= (- (* (k) (x)) (m)) 0) (<= (- (* (k) (x)) (m)) 0))
     :effect (and (done) (not (running)))))
