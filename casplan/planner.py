@@ -11,6 +11,12 @@ candidate is forbidden; and the horizon is solved again (casplan/encode/
 expansion.py). No plan at a horizon means the next one is tried. The semantics
 (casplan/semantics.py) is the encoding's and the validator's alike: under
 ``exact`` the last step of a plan may be a wait, whose end is the plan's end.
+
+A plan is returned only with a text that is valid as it reads: times printed
+in decimal are rounded, and a plan that met a condition exactly (a tank filled
+to the brim) can break. Then the condition gets room in the encoding and the
+horizon is solved again; "no plan" then says that plans were found which hold
+only with exact times.
 """
 from __future__ import annotations
 
@@ -24,7 +30,7 @@ from .encode.objective import Objective, objective
 from .errors import UnsupportedError
 from .plan import Plan, PlanStep
 from .record import field, record
-from .semantics import SEMANTICS, semantics as semantics_named
+from .semantics import SEMANTICS, VAL, Semantics, semantics as semantics_named
 from .task.expr import evaluate
 from .task.model import TOTAL_TIME, DurativeAction, Task
 from .validate import validate
@@ -91,6 +97,7 @@ class Result:
     metric: Fraction | float | None = None   # the plan's value of the metric (VAL's final value)
     objective: str = ""              # the metric ('minimize (total-time)' for optimise without one)
     optimality: str = ""             # with optimise: what the search proved about the plan
+    text: str | None = None          # the plan as printed, valid as it reads
 
 
 class Deadline:
@@ -216,8 +223,10 @@ class _Search:
         self.statistics = self.solver.statistics if options.statistics else dict
         self.times["setup"] = self.solver.setup_time
         self.progress: list[Progress] = []
-        self.refinements = {"checkpoint": 0, "discretise": 0, "forbid": 0}
+        self.refinements = {"checkpoint": 0, "discretise": 0, "room": 0, "forbid": 0}
         self.seen: dict = {}      # where unforeseen switches got checkpoints (expansion.refinement)
+        self.rooms: dict = {}     # requirements given room (expansion.room)
+        self.unprintable = None   # (steps, why) of the last plan that broke once printed
         self.abandoned: list[int] = []   # horizons given up after MAX_EXPANSIONS refinements
         self.approximate = False         # a plan relied on discretised flows
 
@@ -227,51 +236,92 @@ class _Search:
             self.on_progress(p)
 
     def result(self, found: Plan | None, status: str, steps: int, message: str = "",
-               report=None, flows: str = "exact") -> Result:
+               report=None, flows: str = "exact", text: str | None = None) -> Result:
+        if status == "timeout" and self.unprintable is not None:
+            message += f"; {_unprintable(*self.unprintable)}"
         return Result(plan=found, status=status, steps=steps, message=message,
                       progress=self.progress, times=self.times, report=report,
                       refinements=self.refinements, flows=flows,
-                      parts=self.encoding.flows.kinds, left_out=self.encoding.left_out)
+                      parts=self.encoding.flows.kinds, left_out=self.encoding.left_out,
+                      text=text)
 
     def horizon(self, steps: int) -> Result | None:
-        """Solve one horizon until a candidate is validated (a Result with status
-        'plan'), the time runs out ('timeout'), or no candidate is left (None);
-        a rejected candidate refines the encoding and the horizon is solved again."""
+        """Solve one horizon until a candidate is validated as printed (a Result
+        with status 'plan'), the time runs out ('timeout'), or no candidate is
+        left (None); a rejected candidate refines the encoding and the horizon is
+        solved again. A plan valid as printed only within VAL's slack is kept,
+        and returned, with a note, if no plan with room is found at the horizon."""
         solver, deadline = self.solver, self.deadline
+        within_slack = None       # (the Result, why) of the first such plan
         ground = solver.extend(steps - 1, deadline=deadline.end)
         for _ in range(MAX_EXPANSIONS + 1):
             if deadline.passed():
                 self.note(Progress(steps, "timeout", ground, 0.0, {}))
-                return self.result(None, "timeout", steps, "time limit reached")
+                return self.slack_only(*within_slack) if within_slack else \
+                    self.result(None, "timeout", steps, "time limit reached")
             status, answer, solve_time = solver.solve(deadline.left())
             if status == "timeout":
                 self.note(Progress(steps, "timeout", ground, solve_time, self.statistics()))
-                return self.result(None, "timeout", steps, "time limit reached")
+                return self.slack_only(*within_slack) if within_slack else \
+                    self.result(None, "timeout", steps, "time limit reached")
             if status == "unsat":
                 self.note(Progress(steps, "no plan", ground, solve_time, self.statistics()))
-                return None
+                return self.slack_only(*within_slack) if within_slack else None
             found = extract(self.encoding, answer)
             checked = time.perf_counter()
             report = validate(self.task, found, self.options.tolerance, self.semantics)
-            self.times["validate"] = self.times.get("validate", 0.0) + time.perf_counter() - checked
+            text = printed = None
             if report.valid:
-                self.note(Progress(steps, "plan", ground, solve_time, self.statistics()))
-                contexts = self.encoding.flows.contexts
-                approximate = any(a.name == "inflow" and not contexts[a.arguments[0].number].exact
-                                  for a in answer.atoms)
-                self.approximate |= approximate
-                done = self.result(found, "plan", steps, report=report,
-                                   flows=f"approximate ({solver.approximation.describe()})"
-                                   if approximate else "exact")
-                if self.task.metric is not None:
-                    done.metric, done.objective = report.metric, \
-                        f"{self.task.metric.direction} {self.task.metric.expr}"
-                return done
-            self.note(Progress(steps, f"rejected ({report.category}: {report.message})", ground,
-                               solve_time, self.statistics()))
-            ground = self.refine(answer, report)
+                text, printed = printable(self.task, found, self.options.tolerance,
+                                          self.semantics)
+            self.times["validate"] = self.times.get("validate", 0.0) + time.perf_counter() - checked
+            if text is not None:
+                done = self.accepted(found, steps, report, answer, text)
+                if printed is None:
+                    self.note(Progress(steps, "plan", ground, solve_time, self.statistics()))
+                    return done
+                within_slack = within_slack or (done, printed.message)
+            elif printed is not None:
+                self.unprintable = (steps, printed.message)
+            if printed is not None:
+                report = printed
+            what = "rejected" if text is None else "has no room"
+            self.note(Progress(steps, f"{what}{' once printed' if printed else ''} "
+                               f"({report.category}: {report.message})",
+                               ground, solve_time, self.statistics()))
+            if printed is None:
+                ground = self.refine(answer, report)
+                continue
+            started = time.perf_counter()
+            from .encode.expansion import forbid, room
+            step = room(self.encoding, report, len(self.progress), self.rooms)
+            if step is None and text is not None:
+                return self.slack_only(*within_slack)
+            self.apply(step or forbid(self.encoding, answer, len(self.progress)))
+            ground = time.perf_counter() - started
         self.abandoned.append(steps)
-        return None
+        return self.slack_only(*within_slack) if within_slack else None
+
+    def accepted(self, found: Plan, steps: int, report, answer, text: str) -> Result:
+        """The Result of a plan validated as printed in ``text``."""
+        contexts = self.encoding.flows.contexts
+        approximate = any(a.name == "inflow" and not contexts[a.arguments[0].number].exact
+                          for a in answer.atoms)
+        self.approximate |= approximate
+        done = self.result(found, "plan", steps, report=report, text=text,
+                           flows=f"approximate ({self.solver.approximation.describe()})"
+                           if approximate else "exact")
+        if self.task.metric is not None:
+            done.metric, done.objective = report.metric, \
+                f"{self.task.metric.direction} {self.task.metric.expr}"
+        return done
+
+    def slack_only(self, done: Result, why: str) -> Result:
+        """``done``, a plan valid as printed only within VAL's slack, with a note."""
+        self.note(Progress(done.steps, "plan (within VAL's slack)", 0.0, 0.0, {}))
+        done.message = (f"the plan holds only within VAL's slack of 1e-4 (without it, {why}); "
+                        f"no plan with room to spare was found with {done.steps} steps")
+        return done
 
     def refine(self, answer, report) -> float:
         """Refine the encoding after ``report`` rejected ``answer``; the time it took."""
@@ -280,15 +330,22 @@ class _Search:
         step = refinement(self.encoding, answer, report, len(self.progress), self.seen)
         if step.kind == "discretise" and not self.solver.approximation.refine():
             step = forbid(self.encoding, answer, len(self.progress))
+        self.apply(step)
+        return time.perf_counter() - started
+
+    def apply(self, step) -> None:
         self.refinements[step.kind] += 1
         if step.kind != "discretise":
             self.solver.refine(step.text, step.parts)
-        return time.perf_counter() - started
 
     def no_plan(self, last: int) -> Result:
         """The answer when no horizon up to ``last`` has a plan, and why if known."""
         message = f"no plan with at most {last} steps"
-        if self.abandoned:
+        if self.unprintable is not None:
+            message += (" stays valid once its times are printed in decimal: "
+                        f"{_unprintable(*self.unprintable)}, and none was found with room "
+                        "to spare")
+        elif self.abandoned:
             message = (f"no plan found with at most {last} steps (the search gave up on "
                        f"{_horizons(self.abandoned)} after {MAX_EXPANSIONS} refinements each, "
                        "so a plan there is not ruled out)")
@@ -320,6 +377,11 @@ class _Search:
             return (f"best found with at most {last} steps (not proved optimal: discretised "
                     "flows may miss plans)")
         return f"optimal within {last} steps"
+
+
+def _unprintable(steps: int, why: str) -> str:
+    return (f"the plans found with {steps} steps hold only with exact rational times "
+            f"(printed in decimal, {why})")
 
 
 def _horizons(steps: list[int]) -> str:
@@ -359,6 +421,31 @@ def extract(encoding: Encoding, answer) -> Plan:
     if encoding.options.end_by_waiting and tend[max(tend)] > found.makespan():
         return Plan(found.steps, tend[max(tend)])
     return found
+
+
+def printable(task: Task, plan: Plan, tolerance: float, semantics: Semantics = VAL):
+    """How ``plan`` (valid under ``semantics``) fares once printed: ``(text,
+    None)``, a text valid as it reads and without the semantics' slack; ``(text,
+    report)``, one valid only within that slack, with the strict validator's
+    report; ``(None, report)``, none valid (its validity hinged on exact
+    rational times), with the report of the printed plan."""
+    from .validate import read_plan
+    within_slack = None
+    for text in (format_plan(plan), plan.format(12)):
+        written = read_plan(text, task, semantics=semantics)
+        if (_steps(written) == _steps(plan) and written.end == plan.end) or \
+                validate(task, written, tolerance, semantics).valid:
+            strict = validate(task, written, tolerance, semantics, strict=True)
+            if strict.valid:
+                return text, None
+            within_slack = within_slack or (text, strict)
+    return within_slack or (None, validate(task, read_plan(format_plan(plan), task,
+                                                           semantics=semantics),
+                                           tolerance, semantics))
+
+
+def _steps(plan: Plan) -> list[tuple]:
+    return [(s.time, s.name, s.duration) for s in plan.steps]
 
 
 def format_plan(plan: Plan) -> str:

@@ -117,14 +117,13 @@ def run(args) -> int:
             print(f"casplan: plan with metric {format_number(found.metric)} ({found.objective}), "
                   f"{happenings} happenings, after {elapsed:.2f} s", file=sys.stderr)
         if args.output:
-            failure = _write(args.output, printed(task, found.plan, args.tolerance, args.semantics))
+            failure = _write(args.output, found.text)
             if failure:
                 raise failure
 
     result = plan(task, options, progress, improved if args.optimise else None)
-    text = None
-    if result.plan is not None:
-        text = printed(task, result.plan, args.tolerance, args.semantics)
+    text = result.text
+    if text is not None:
         if result.metric is not None and not args.quiet:
             print(f"casplan: metric {format_number(result.metric)} ({result.objective})"
                   + (f": {result.optimality}" if result.optimality else ""), file=sys.stderr)
@@ -147,6 +146,8 @@ def run(args) -> int:
                                      times=times, improvements=improvements), indent=2))
     elif text is not None:
         sys.stdout.write(text)
+        if result.message and not args.quiet:
+            print(f"casplan: note: {result.message}", file=sys.stderr)
     else:
         print(f"casplan: {result.message}", file=sys.stderr)
     if args.output and text is None:
@@ -225,23 +226,3 @@ def _flow_report(result) -> list[str]:
     if result.plan is not None:
         lines.append(f"plan flows: {result.flows}")
     return lines
-
-
-def printed(task, found, tolerance: float, semantics: str = "val") -> str:
-    """The plan text, with enough digits that the text itself is valid under
-    ``semantics`` (``found`` is: the planner validated it; a text that reads
-    back as exactly ``found`` needs no second validation)."""
-    from ..planner import format_plan
-    from ..semantics import semantics as semantics_named
-    from ..validate import read_plan, validate
-    reading = semantics_named(semantics)
-    for text in (format_plan(found), found.format(12)):
-        written = read_plan(text, task, semantics=reading)
-        if (_steps(written) == _steps(found) and written.end == found.end) \
-                or validate(task, written, tolerance, reading).valid:
-            return text
-    raise CasplanError("the plan found is valid, but not once its times are printed in decimal")
-
-
-def _steps(plan) -> list[tuple]:
-    return [(s.time, s.name, s.duration) for s in plan.steps]

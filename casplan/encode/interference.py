@@ -3,7 +3,11 @@ stricter (two updates of one fluent interfere here, though they commute), so
 that the effects of a step can be written as one equation per fluent.
 
 Two happenings interfere when one adds an atom the other deletes, one changes
-an atom the other reads, or one changes a fluent the other reads or changes.
+an atom the other reads, or one changes a fluent the other reads or changes;
+and, for VAL's sake, when they change two instances of a function that the
+condition of a process or event compares: after a happening that changes
+several, VAL starts and fires those of one instance only (casplan/validate/
+triggers.py).
 Each of these is a clash on one resource (an atom or a fluent) between a
 happening on its side ``a`` and another on its side ``b``: adders against
 deleters, changers against readers, writers against writers and readers. The
@@ -21,10 +25,12 @@ from ..task.expr import atoms_of, comparisons_of, fluents_of
 MAX_PAIRS = 256         # a resource with more clashing pairs is given by its sides
 
 
-def resources(happenings: dict[str, tuple]) -> list[tuple[frozenset[str], frozenset[str]]]:
+def resources(happenings: dict[str, tuple], watched: frozenset[str] = frozenset()) \
+        -> list[tuple[frozenset[str], frozenset[str]]]:
     """The sides (a, b) of every resource on which two happenings can clash,
     each once. ``happenings`` maps a term to (condition read or None, effect,
-    expressions read ...)."""
+    expressions read ...); ``watched``: the functions that conditions of
+    processes and events compare (two instances of one are a resource too)."""
     adders, deleters, readers = defaultdict(set), defaultdict(set), defaultdict(set)
     writers, fluent_readers = defaultdict(set), defaultdict(set)
     for term, (cond, effect, *exprs) in happenings.items():
@@ -50,18 +56,26 @@ def resources(happenings: dict[str, tuple]) -> list[tuple[frozenset[str], frozen
         sides.append((adders[atom] | deleters[atom], readers[atom]))
     for f, ws in writers.items():
         sides.append((ws, ws | fluent_readers[f]))
+    instances = defaultdict(list)
+    for f, ws in writers.items():
+        if f.name in watched:
+            instances[f.name].append(ws)
+    for written in instances.values():
+        sides.extend((first, second) for i, first in enumerate(written)
+                     for second in written[i + 1:])
     found = {(frozenset(a), frozenset(b)) for a, b in sides if a and b and len(a | b) > 1}
     return sorted(found, key=lambda ab: (sorted(ab[0]), sorted(ab[1])))
 
 
-def interference_facts(happenings: dict[str, tuple]) -> list[str]:
+def interference_facts(happenings: dict[str, tuple],
+                       watched: frozenset[str] = frozenset()) -> list[str]:
     """``mutex(H1,H2)`` for each pair of happenings that clash on a resource of
     ``resources`` with few pairs (a binary constraint propagates best), then
     ``side(R,H,a)``, ``side(R,H,b)`` and ``both(R,H)`` (H on both sides) for the
     resources with more, numbered R = 0, 1, ..."""
     pairs: set[tuple[str, str]] = set()
     sides = []
-    for a, b in resources(happenings):
+    for a, b in resources(happenings, watched):
         if len(a) * len(b) > MAX_PAIRS:
             sides.append((a, b))
         else:

@@ -15,8 +15,10 @@ from __future__ import annotations
 from typing import Iterator
 
 from ..semantics import VAL, Semantics
-from ..task.expr import Compare, Condition, compare_values, comparisons_of, fluents_of
-from .conditions import Undefined, comparer, holds, holds_if_defined, violated_part
+from ..semantics import EXACT_TOLERANCE
+from ..task.expr import Compare, Condition, compare_values, comparisons_of, conjuncts, fluents_of
+from .conditions import (Undefined, comparer, exact_compare, holds, holds_if_defined,
+                         violated_part)
 from .flow import Flow
 from .poly import Poly, bisect, real_roots
 
@@ -117,11 +119,20 @@ def first_interval(cond: Condition, atoms, flow: Flow, horizon: float, truth: bo
 
 
 def first_violation(cond: Condition, atoms, flow: Flow, horizon: float,
-                    semantics: Semantics = VAL) -> tuple[float, float, Condition] | None:
+                    semantics: Semantics = VAL, accuracy: float = 0.0,
+                    strict: bool = False) -> tuple[float, float, Condition] | None:
     """The first instant of the open interval (0, horizon) from which an invariant
     is false, an instant where it is false and the part of it that is false
-    there; ``Undefined`` if it reads an undefined fluent."""
+    there; ``Undefined`` if it reads an undefined fluent. ``accuracy``: VAL's
+    (a tenth of its tolerance), how far a linear comparison may be off at the
+    ends of the interval (``_ends``); 0 asks for no slack there at all.
+    ``strict``: the comparisons that do not change are decided exactly too."""
     along = Along(cond, atoms, flow, horizon, semantics)
+    if strict:
+        along.constant_compare = exact_compare
+    ends = _ends(cond, along, accuracy, EXACT_TOLERANCE if strict else 0.0)
+    if ends and ends[0][0] == 0.0:
+        return ends[0]
     for a, b in along.pieces():
         for start, witness, at_root in ((a, 0.5 * (a + b), False), (b, b, True)):
             if witness >= horizon:
@@ -130,4 +141,42 @@ def first_violation(cond: Condition, atoms, flow: Flow, horizon: float,
             compare = along.compare(at_root)
             if not holds(cond, atoms, values, compare=compare):
                 return start, witness, violated_part(cond, atoms, values, compare=compare)
-    return None
+    return ends[0] if ends else None
+
+
+def _ends(cond: Condition, along: Along, accuracy: float,
+          slack: float) -> list[tuple[float, float, Compare]]:
+    """The comparisons (conjuncts of ``cond``) that fail VAL's test of an
+    invariant at the ends of the interval, as (from, witness, comparison), the
+    ones false from its start first. VAL (``Polynomial::checkInvariant``) tests
+    a comparison that changes along a polynomial p (p >= 0 where it holds) at
+    the ends before looking inside: if linear, p(0) > -a or p(a) > 0, and p(h) >
+    -a or p(h - 5a) > 0, for its accuracy a; if of a higher degree, p(0) >= 0
+    and p(h) >= 0 exactly. (The roots inside the interval then decide, which
+    ``pieces`` does; a root within 0.01 of the start counts there only as one
+    of these ends.) With no accuracy, the ends must hold within ``slack``."""
+    found = []
+    h = along.horizon
+    for c in conjuncts(cond):
+        if c not in along.changing or c.op not in (">", ">=", "<", "<="):
+            continue
+        try:
+            p = along.flow.curve(c.difference())
+        except Undefined:
+            continue
+        if not isinstance(p, Poly) or p.degree < 1:
+            continue
+        if c.op in ("<", "<="):
+            p = -p
+        a = accuracy
+        if p.degree == 1 and a > 0:
+            start = p(0.0) > -a or p(a) > 0
+            end = p(h) > -a or p(h - 5 * a) > 0
+        else:
+            start, end = p(0.0) >= -slack, p(h) >= -slack
+        if not start:
+            found.append((0.0, 0.0, c))
+        elif not end:
+            roots = [r for r in real_roots(p, 0.0, h) if r < h]
+            found.append((roots[-1] if roots else h, h, c))
+    return sorted(found, key=lambda f: f[0])
