@@ -31,7 +31,6 @@ from .errors import UnsupportedError
 from .plan import Plan, PlanStep
 from .record import field, record
 from .semantics import SEMANTICS, VAL, Semantics, semantics as semantics_named
-from .task.expr import evaluate
 from .task.model import TOTAL_TIME, DurativeAction, Task
 from .validate import validate
 
@@ -178,7 +177,7 @@ def _optimise(search: _Search, on_plan: Callable[[Result], None] | None) -> Resu
                     break           # no plan better by a step: the next horizon
                 unreached, cut = target, step
                 continue
-            found.metric = metric_value(search.task, goal, found.report)
+            found.metric = metric_value(goal, found.report)
             found.objective = goal.describe()
             if on_plan:
                 on_plan(found)
@@ -192,13 +191,12 @@ def _optimise(search: _Search, on_plan: Callable[[Result], None] | None) -> Resu
     return search.finish(best, search.optimality(steps))
 
 
-def metric_value(task: Task, goal: Objective, report) -> Fraction:
-    """The metric of a validated plan, from the validator's final state (total-time
-    exactly; an expression of fluents as the validator's floats compute it)."""
+def metric_value(goal: Objective, report) -> Fraction:
+    """The metric of a validated plan: total-time exactly, any other metric as the
+    validator computed it at the plan's end (in its floats)."""
     if goal.metric.expr == TOTAL_TIME:
         return Fraction(report.time)
-    values = {**task.static_values, **report.state, TOTAL_TIME: float(report.time)}
-    return Fraction(evaluate(goal.metric.expr, values)).limit_denominator(10**9)
+    return Fraction(report.metric).limit_denominator(10**9)
 
 
 class _Search:
@@ -364,8 +362,9 @@ class _Search:
         return self.result(None, "bound", last, message)
 
     def finish(self, best: Result, optimality: str) -> Result:
-        """The best plan, with what the search proved about it and all it did."""
-        best.optimality, best.progress, best.times = optimality, self.progress, self.times
+        """The best plan, with what the search proved about it (its progress and
+        times are the search's own lists, so they hold all it did)."""
+        best.optimality = optimality
         return best
 
     def optimality(self, last: int) -> str:

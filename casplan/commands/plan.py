@@ -123,10 +123,9 @@ def run(args) -> int:
 
     result = plan(task, options, progress, improved if args.optimise else None)
     text = result.text
-    if text is not None:
-        if result.metric is not None and not args.quiet:
-            print(f"casplan: metric {format_number(result.metric)} ({result.objective})"
-                  + (f": {result.optimality}" if result.optimality else ""), file=sys.stderr)
+    if text is not None and result.metric is not None and not args.quiet:
+        print(f"casplan: metric {format_number(result.metric)} ({result.objective})"
+              + (f": {result.optimality}" if result.optimality else ""), file=sys.stderr)
     times = {"parse+ground": loaded, **result.times, "total": time.perf_counter() - started}
     if args.stats:
         print("casplan: times " + ", ".join(f"{k} {v:.4f} s" for k, v in times.items()),
@@ -140,9 +139,7 @@ def run(args) -> int:
         from ..result_json import plan_result
         print(json.dumps(plan_result(result, task, text,
                                      {"domain": args.domain, "problem": args.problem},
-                                     # the one place the semantics is read: --semantics
-                                     # where the command has it, VAL's otherwise
-                                     semantics=getattr(args, "semantics", "val"),
+                                     semantics=args.semantics,
                                      times=times, improvements=improvements), indent=2))
     elif text is not None:
         sys.stdout.write(text)
@@ -174,7 +171,6 @@ def _write(path: str, text: str):
     is killed; anything else (a device, a pipe) is written as it is."""
     import stat
     import tempfile
-    from ..errors import CasplanError
     target = os.path.realpath(path)     # a symbolic link stays one
     try:
         try:
