@@ -32,7 +32,7 @@ from .plan import Plan, PlanStep
 from .record import field, record
 from .semantics import SEMANTICS, VAL, Semantics, semantics as semantics_named
 from .task.model import TOTAL_TIME, DurativeAction, Task
-from .validate import validate
+from .validate import refused_initial_event, validate
 
 MAX_EXPANSIONS = 20
 DEFAULT_VARIANT = "estim"      # same as basic where no fluent is tracked; see bench/RESULTS.md
@@ -123,6 +123,12 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
     """Search for a validated plan of ``task`` (UnsupportedError for tasks the
     encoding cannot express); ``on_plan`` gets each validated plan the moment it
     is found (with ``options.optimise``, every one better than the last)."""
+    refused = refused_initial_event(task, semantics_named(options.semantics))
+    if refused is not None:
+        found = _without_happenings(task, options, refused)
+        if on_plan and found.plan is not None:
+            on_plan(found)
+        return found
     search = _Search(task, options, on_progress)
     if options.optimise:
         return _optimise(search, on_plan)
@@ -133,6 +139,30 @@ def plan(task: Task, options: PlannerOptions = PlannerOptions(),
                 on_plan(found)
             return found
     return search.no_plan(steps)
+
+
+def _without_happenings(task: Task, options: PlannerOptions, event) -> Result:
+    """The answer where the semantics refuses every plan with a happening, for
+    ``event`` is enabled in the initial state (VAL's rule, casplan/semantics.py):
+    the empty plan if the goal holds in the initial state, else no plan at all."""
+    semantics = semantics_named(options.semantics)
+    empty = Plan(())
+    report = validate(task, empty, options.tolerance, semantics)
+    why = (f"the event ({event.name}) is enabled in the initial state, and VAL permits no "
+           "event to be in a plan with a happening (--semantics exact fires it at time 0)")
+    if report.valid:            # (an empty text: nothing to round)
+        found = Result(plan=empty, status="plan", steps=0, report=report, text="",
+                       message=f"the empty plan: {why}, and the goal holds in the initial state")
+        if task.metric is not None or options.optimise:
+            found.metric = report.metric if task.metric is not None else report.time
+            found.objective = "minimize (total-time)" if task.metric is None else \
+                f"{task.metric.direction} {task.metric.expr}"
+        if options.optimise:
+            found.optimality = "the only valid plan"
+        return found
+    return Result(plan=None, status="bound", steps=0,
+                  message=f"no plan under --semantics {semantics.name}: {why}; without "
+                          "happenings the goal does not hold")
 
 
 def _optimise(search: _Search, on_plan: Callable[[Result], None] | None) -> Result:

@@ -5,6 +5,11 @@ validator all take.
 - ``val`` (the default): VAL's reading. Every comparison at a time point holds
   within a fixed slack of 1e-4, crossings within 0.01 after a time point are
   not seen (VAL's "remove small roots"), and the plan ends at its last happening.
+  No event may be enabled in the initial state: VAL refuses every plan with a
+  happening (a step or a timed initial literal) if one is ("Event
+  preconditions are not permitted to be satisfied in the initial state",
+  ``Events::triggerDiscreteEvents``); a plan without happenings it judges by
+  the goal in the initial state alone, firing nothing.
 - ``exact``: the reading of ENHSP, Patty and Nyx. Comparisons are exact
   (``(> x 0)`` is false at ``x = 0``), up to the rounding of the validator's
   floating-point arithmetic (``EXACT_TOLERANCE``: a value within it of the
@@ -15,9 +20,10 @@ validator all take.
   VAL fires it after the happening); and the plan may end by waiting after its
   last happening until a time ``T`` (its last line ``T: @PlanEND``) at which
   the goal holds, in the state that the processes and events reach by then.
+  The events enabled in the initial state fire at time 0, before the plan's
+  first happening.
 
-Both let the events enabled in the initial state fire at time 0, before the
-plan's first happening, and both keep time continuous.
+Both keep time continuous.
 """
 from __future__ import annotations
 
@@ -36,10 +42,11 @@ class Semantics:
     ignored_roots: float         # crossings this soon after a time point are not seen
     events_first: bool           # events enabled at a happening's instant fire before it
     end_by_waiting: bool         # a plan may end after its last happening, at @PlanEND
+    initial_events: bool         # events enabled in the initial state fire (or forbid plans)
 
 
-VAL = Semantics("val", Fraction(1, 10_000), 0.01, False, False)
-EXACT = Semantics("exact", Fraction(0), 0.0, True, True)
+VAL = Semantics("val", Fraction(1, 10_000), 0.01, False, False, False)
+EXACT = Semantics("exact", Fraction(0), 0.0, True, True, True)
 SEMANTICS = {s.name: s for s in (VAL, EXACT)}
 
 

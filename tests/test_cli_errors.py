@@ -149,10 +149,11 @@ def test_stdout_closed_early_is_no_traceback():
 
 @pytest.mark.shared
 def test_ctrl_c_while_planning_exits_130_in_a_line():
-    """SIGINT while clingo solves (after the first horizon): one short line."""
+    """SIGINT while clingo solves (after the first horizon): one short line
+    (exact semantics: VAL's reading has no plan for utc2 p20 at all)."""
     folder = BENCHMARKS / "utc2"
     run = subprocess.Popen([sys.executable, "-m", "casplan", "plan", folder / "domain.pddl",
-                            folder / "p20.pddl", "--time-limit", "60"],
+                            folder / "p20.pddl", "--time-limit", "60", "--semantics", "exact"],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     seen = []

@@ -172,10 +172,12 @@ def test_the_python_api_refuses_options_that_plan_nothing(options):
 @pytest.mark.shared
 def test_time_limit_stops_grounding_a_large_horizon():
     """clingo cannot stop inside a grounding, so the planner stops between steps:
-    utc2 p20 at 30 steps used to ground for minutes past a 0.5 s limit."""
+    utc2 p20 at 30 steps used to ground for minutes past a 0.5 s limit (under
+    exact semantics: VAL's reading refuses every plan of it at once, for an
+    event enabled in its initial state)."""
     import time
     started = time.perf_counter()
     task = load_task(BENCHMARKS / "utc2" / "domain.pddl", BENCHMARKS / "utc2" / "p20.pddl")
-    result = plan(task, PlannerOptions(steps=30, time_limit=0.5))
+    result = plan(task, PlannerOptions(steps=30, time_limit=0.5, semantics="exact"))
     assert result.status == "timeout" and result.progress[-1].outcome == "timeout"
     assert time.perf_counter() - started < 30

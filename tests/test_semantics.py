@@ -22,16 +22,16 @@ from .corpus import BENCHMARKS
 DATA = Path(__file__).parent / "data" / "exact"
 
 
-def files(name: str) -> tuple[Path, Path]:
-    return DATA / f"{name}-domain.pddl", DATA / f"{name}-problem.pddl"
+def files(name: str, problem: str = "") -> tuple[Path, Path]:
+    return DATA / f"{name}-domain.pddl", DATA / f"{name}{problem}-problem.pddl"
 
 
-def task_of(name: str):
-    return load_task(*files(name))
+def task_of(name: str, problem: str = ""):
+    return load_task(*files(name, problem))
 
 
-def judge(name: str, text: str, semantics):
-    task = task_of(name)
+def judge(name: str, text: str, semantics, problem: str = ""):
+    task = task_of(name, problem)
     return validate(task, read_plan(text, task, semantics=semantics), 0.001, semantics)
 
 
@@ -50,9 +50,25 @@ def test_events_enabled_in_the_initial_state_fire_before_the_first_happening():
     assert exact.valid, exact.message
     order = [(e.time, e.what, e.names) for e in exact.trace if e.what in ("events", "happening")]
     assert order == [(0, "events", ("(ring)",)), (0, "happening", ("(open)",))]
-    # crash's (> (gap) 0) holds at gap = 0 within VAL's slack: it fires at 0 too
-    val = judge("alarm", "0: (open)\n", VAL)
-    assert (val.category, str(val.condition)) == ("precondition", "(not (crashed))")
+
+
+def test_val_refuses_every_plan_with_a_happening_if_an_event_is_enabled_at_0():
+    """VAL (Validate -t 0.001) on these files: "Event preconditions are not
+    permitted to be satisfied in the initial state!" for each one-step plan;
+    the empty plan is judged by the goal in the initial state alone."""
+    for text in ("0: (open)\n", "2.5: (open)\n"):
+        val = judge("alarm", text, VAL)
+        assert (val.category, val.source, val.time) == ("execution-failed", "(ring)", 0)
+        assert "enabled in the initial state" in val.message
+    # crash's (> (gap) 0) holds at gap = 0 only within VAL's slack: refused too
+    quiet = judge("alarm", "0: (open)\n", VAL, "-quiet")
+    assert (quiet.category, quiet.source) == ("execution-failed", "(crash)")
+    assert judge("alarm", "0: (open)\n", EXACT, "-quiet").category == "precondition"
+    assert judge("alarm", "0: (widen)\n", VAL, "-opened").category == "execution-failed"
+    empty = judge("alarm", "", VAL, "-opened")
+    assert empty.valid and [e.what for e in empty.trace] == ["initial state"]
+    assert judge("alarm", "", VAL).category == "goal-not-satisfied"
+    assert judge("alarm", "", EXACT, "-opened").valid         # ring fires, opened stays
 
 
 def test_events_enabled_just_at_a_happening_fire_before_it_under_exact():
@@ -105,11 +121,23 @@ def test_the_planner_ends_a_plan_by_waiting_only_under_exact():
 
 
 def test_the_planner_keeps_strict_comparisons_strict_and_fires_initial_events():
-    assert plan(task_of("alarm"), PlannerOptions(max_steps=3)).status == "bound"   # crash at 0
     opened = plan(task_of("alarm"), PlannerOptions(semantics="exact", max_steps=3))
     assert opened.status == "plan" and [s.name for s in opened.plan.steps] == ["open"]
     drained = plan(task_of("strict"), PlannerOptions(semantics="exact", max_steps=3))
     assert [s.name for s in drained.plan.steps] == ["fill", "drain"]
+
+
+def test_under_val_an_event_enabled_at_0_leaves_the_empty_plan_or_none(tmp_path, capsys):
+    refused = plan(task_of("alarm"), PlannerOptions(max_steps=3))
+    assert (refused.status, refused.plan, refused.progress) == ("bound", None, [])
+    assert "(ring) is enabled in the initial state" in refused.message
+    empty = plan(task_of("alarm", "-opened"), PlannerOptions(max_steps=3, optimise=True))
+    assert (empty.status, empty.plan.steps, empty.text, empty.metric) == ("plan", (), "", 0)
+    out = tmp_path / "empty.plan"
+    assert main(["plan", *map(str, files("alarm", "-opened")), "-o", str(out)]) == 0
+    assert out.read_text() == "" and "the empty plan" in capsys.readouterr().err
+    assert main(["plan", *map(str, files("alarm", "-quiet"))]) == 1
+    assert "(crash) is enabled in the initial state" in capsys.readouterr().err
 
 
 def test_ot_car_is_planned_under_exact_and_its_printed_plan_validates(tmp_path, capsys):

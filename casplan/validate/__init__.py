@@ -5,8 +5,8 @@ import sys
 from .. import CallableModule
 from .planfile import read_plan, read_plan_file
 from .report import Report
-from .simulate import validate
+from .simulate import refused_initial_event, validate
 
-__all__ = ["read_plan", "read_plan_file", "validate", "Report"]
+__all__ = ["read_plan", "read_plan_file", "refused_initial_event", "validate", "Report"]
 __call__ = validate
 sys.modules[__name__].__class__ = CallableModule

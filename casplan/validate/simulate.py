@@ -10,6 +10,9 @@ actions and the task's global invariants must hold throughout. At a happening,
 every member's condition is checked in the same state, the members must not
 interfere (``mutex``), and their effects are applied together; then events fire
 in cascade until none is enabled, an event never firing twice at one instant.
+Under VAL's reading no event may be enabled in the initial state of a plan
+with a happening, and a plan without one is judged by the goal in the initial
+state alone; under exact semantics those events fire at time 0.
 The plan ends at its last happening, where the goal must hold; under exact
 semantics a plan may state a later end (``T: @PlanEND``), up to which the world
 evolves further, and the goal is checked there, after the events at ``T``.
@@ -65,6 +68,18 @@ def validate(task: Task, plan: Plan, tolerance: float = 0.01,
     return Simulation(task, semantics, accuracy, strict).run(plan, points)
 
 
+def refused_initial_event(task: Task, semantics: Semantics):
+    """An event enabled in the initial state where ``semantics`` does not fire
+    such events but refuses every plan with a happening (VAL's rule,
+    casplan/semantics.py); None if there is none."""
+    if semantics.initial_events:
+        return None
+    compare = comparer(semantics)
+    values = {f: float(v) for f, v in task.init_values.items()}
+    return next((e for e in task.events
+                 if holds_if_defined(e.precondition, task.init_true, values, compare)), None)
+
+
 class Failure(Exception):
     def __init__(self, report: Report):
         super().__init__(report.message)
@@ -95,7 +110,9 @@ class Simulation:
     def run(self, plan: Plan, points: list[Happening]) -> Report:
         try:
             self.record("initial state", ())
-            self.settle()
+            if self.semantics.initial_events or points:
+                self.refuse_initial_events()
+                self.settle()
             self.check_global_invariants()
             for happening in points:
                 self.advance(happening.time)
@@ -244,6 +261,18 @@ class Simulation:
             self.reject_maybe([p for p in maybe if not any(
                 fluents_of(c.difference()) & changing for c in comparisons_of(p.precondition))],
                 changes, "start the process")
+
+    def refuse_initial_events(self) -> None:
+        """Fail if the semantics refuses the plan for an event enabled in the
+        initial state (VAL's rule)."""
+        event = refused_initial_event(self.task, self.semantics)
+        if event is not None:
+            self.fail("execution-failed",
+                      f"the event ({event.name}) is enabled in the initial state (its "
+                      f"condition {self.explain(event.precondition)} holds at time 0), and "
+                      f"--semantics {self.semantics.name} permits no event to be (as VAL), "
+                      "so no plan with a happening is valid (--semantics exact fires it "
+                      "at time 0)", condition=event.precondition, source=f"({event.name})")
 
     def reject_maybe(self, left_out: list, changes: Changes, what: str) -> None:
         """Fail on the first of ``left_out``: events to fire or processes to

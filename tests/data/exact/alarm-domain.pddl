@@ -10,16 +10,16 @@
   (:event ring
     :parameters ()
     :precondition (and (armed) (not (rang)) (>= (x) 0))
-    :effect (rang))
+    :effect (and (rang)))
   (:event crash
     :parameters ()
     :precondition (and (not (crashed)) (> (gap) 0))
-    :effect (crashed))
+    :effect (and (crashed)))
   (:action open
     :parameters ()
     :precondition (and (rang) (not (crashed)) (not (opened)))
-    :effect (opened))
+    :effect (and (opened)))
   (:action widen
     :parameters ()
     :precondition (opened)
-    :effect (increase (gap) 1)))
+    :effect (and (increase (gap) 1))))
