@@ -4,7 +4,7 @@ from fractions import Fraction
 import pytest
 
 from casplan.task.dynamics import closed_form, evaluate_poly, total_rates
-from casplan.task.expr import Fluent, Num, Op, evaluate, num
+from casplan.expr import Fluent, Num, Op, evaluate, num
 
 from .test_ground import task_of
 

@@ -8,7 +8,7 @@ from casplan.encode.facts import Options, encode
 from casplan.encode.program import single_shot
 from casplan.encode.symmetry import interchangeable
 from casplan.errors import UnsupportedError
-from casplan.task.expr import TRUE, And, Atom, Compare, Fluent, Not, num
+from casplan.expr import TRUE, And, Atom, Compare, Fluent, Not, num
 from casplan.task.model import (NO_EFFECT, Action, Assignment, DurationConstraint,
                                 DurativeAction, Effect, Event, Process, Rate, Task)
 
@@ -142,7 +142,7 @@ def test_exclusive_dnf_parts_hold_one_at_a_time_exactly_when_the_condition_does(
     may hold in any state, and one does whenever the condition holds."""
     from itertools import product as assignments
     from casplan.encode.conditions import exclusive_dnf
-    from casplan.task.expr import And, Atom, Not, Or
+    from casplan.expr import And, Atom, Not, Or
     a, b, c, d = (Atom(x) for x in "abcd")
     cond = And((d, Or((Not(a), Not(b), And((c, a))))))
     parts = exclusive_dnf(cond)

@@ -10,7 +10,7 @@ from casplan.encode.facts import encode
 from casplan.encode.names import rational
 from casplan.planner import PlannerOptions, plan
 from casplan.task import load_task
-from casplan.task.expr import Atom, Compare, Fluent, num
+from casplan.expr import Atom, Compare, Fluent, num
 from casplan.task.model import Assignment, Effect, Event
 from tests.corpus import BENCHMARKS
 from tests.test_encode_facts import generator_task

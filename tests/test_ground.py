@@ -6,7 +6,7 @@ import pytest
 
 from casplan.task import load_task
 from casplan.task.analysis import summarize
-from casplan.task.expr import (Compare, Fluent, Num, Op, linear_form, linearity, num, simplify)
+from casplan.expr import (Compare, Fluent, Num, Op, linear_form, linearity, num, simplify)
 
 from .corpus import BENCHMARKS, expected_failure, problem_pairs
 
@@ -145,7 +145,7 @@ def ground_text(domain_text, problem_text=PROBLEM):
 
 
 def test_quantifiers_and_universal_effects_are_expanded():
-    from casplan.task.expr import Atom, Not, Or
+    from casplan.expr import Atom, Not, Or
     task = ground_text(QUANTIFIED)
     drain = next(a for a in task.actions if a.name == "drain-all")
     assert drain.precondition.args[0] == Or((Atom("full", ("a",)), Atom("full", ("b",))))

@@ -20,7 +20,7 @@ from casplan.cli import main
 from casplan.encode import interference
 from casplan.encode.facts import encode
 from casplan.task import load_task
-from casplan.task.expr import Num, Op, simplify
+from casplan.expr import Num, Op, simplify
 from tests.corpus import BENCHMARKS, VALIDATION
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))

@@ -3,7 +3,7 @@ import pytest
 
 from casplan.errors import CasplanError, UnsupportedError
 from casplan.pddl.parser import parse_domain, parse_problem
-from casplan.task.expr import Fluent
+from casplan.expr import Fluent
 
 DOMAIN = """(define (domain gen)
   (:requirements :typing :fluents)
@@ -229,7 +229,7 @@ def test_misspelt_init_name_is_an_error_other_undeclared_names_a_warning(tmp_pat
 def test_fact_without_arguments_names_the_only_objects_of_its_types(tmp_path, capsys):
     """Choice: zermelo's '(ahead)' for '(ahead ?s - ship)' with one ship is read as
     '(ahead the_boat)', with a warning; with two tanks '(available)' stays an error."""
-    from casplan.task.expr import Atom
+    from casplan.expr import Atom
     from tests.corpus import BENCHMARKS
     folder = BENCHMARKS / "zermelo"
     problem = parse_problem(str(folder / "p01.pddl"), parse_domain(str(folder / "domain.pddl")))

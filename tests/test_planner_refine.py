@@ -8,7 +8,7 @@ from casplan.encode.expansion import POINTS, refinement
 from casplan.encode.facts import encode
 from casplan.planner import extract
 from casplan.solve.lpx import IncrementalSolver
-from casplan.task.expr import Compare, num
+from casplan.expr import Compare, num
 from casplan.validate.report import Report
 from tests.test_encode_facts import FUEL, generator_task
 
@@ -76,7 +76,7 @@ def test_exactly_integrated_contexts_are_not_discretised():
     """A rate that has an antiderivative along closed-form flows (approximate.py)
     gets no sub-steps: refining them would change nothing for a plan."""
     from casplan.encode.flows import Context
-    from casplan.task.expr import Fluent, Op
+    from casplan.expr import Fluent, Op
     x, k = Fluent("x", ()), Fluent("k", ())
     def context(rate, rates):
         return Context(0, "s", x, rate, (), (), rates, None)

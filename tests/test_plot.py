@@ -11,7 +11,7 @@ import pytest
 from casplan.errors import CasplanError
 from casplan.plot import timeline
 from casplan.task import load_task
-from casplan.task.expr import Fluent
+from casplan.expr import Fluent
 from casplan.validate import read_plan, validate
 
 DATA = Path(__file__).parent / "data"

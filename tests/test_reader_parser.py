@@ -9,7 +9,7 @@ from casplan.pddl.ast import (AddEffect, ConditionalEffect, ContinuousEffect, De
                               NumericEffect, TimedLiteral, UniversalEffect)
 from casplan.pddl.parser import parse_domain, parse_domain_text, parse_problem, parse_problem_text
 from casplan.pddl.reader import SList, Sym, read_text
-from casplan.task.expr import (ONE, TRUE, And, Atom, Compare, DurationVar, Equal, Fluent, Not,
+from casplan.expr import (ONE, TRUE, And, Atom, Compare, DurationVar, Equal, Fluent, Not,
                                Num, Op, Or, Quantified, num)
 
 from .corpus import BENCHMARKS, expected_failure, problem_pairs

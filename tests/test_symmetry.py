@@ -12,7 +12,7 @@ from casplan.encode.symmetry import interchangeable
 from casplan.planner import PlannerOptions, plan
 from casplan.record import record
 from casplan.task import load_task
-from casplan.task.expr import Atom, Compare, Fluent, Not, Num, make_and
+from casplan.expr import Atom, Compare, Fluent, Not, Num, make_and
 from casplan.task.model import Effect, Invariant, Metric, TimedLiteral
 from casplan.validate import validate
 

@@ -11,7 +11,7 @@ from casplan.solve import numeric
 from casplan.solve import polynomial as P
 from casplan.solve.system import EQ, GE, System
 from casplan.task.dynamics import TIME, antiderivative, closed_form
-from casplan.task.expr import Fluent, Op, evaluate, num
+from casplan.expr import Fluent, Op, evaluate, num
 from tests.corpus import BENCHMARKS
 from tests.test_dynamics import integrate
 from tests.test_planner_linear import assert_valid, casplan, solve

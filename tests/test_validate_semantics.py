@@ -11,7 +11,7 @@ import pytest
 
 from casplan.cli import main
 from casplan.task import load_task
-from casplan.task.expr import Fluent, Op, num
+from casplan.expr import Fluent, Op, num
 from casplan.validate import read_plan, validate
 from casplan.validate.flow import Flow
 from casplan.validate.poly import Poly, real_roots

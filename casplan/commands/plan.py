@@ -12,7 +12,7 @@ import sys
 import time
 
 from ..errors import CasplanError
-from ..task.expr import format_number
+from ..expr import format_number
 from . import check_output, positive_int, positive_number
 
 HELP = "find a validated plan for DOMAIN and PROBLEM"

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 
-from ..task.expr import (And, Atom, Compare, Condition, Fluent, Not, Or, atoms_of,
+from ..expr import (And, Atom, Compare, Condition, Fluent, Not, Or, atoms_of,
                          compare_values, evaluate, fluents_of, linear_form)
 from ..task.model import Effect, Event, Task
 

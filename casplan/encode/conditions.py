@@ -21,7 +21,7 @@ from itertools import product
 
 from ..errors import UnsupportedError
 from ..record import record
-from ..task.expr import (NEGATED, And, Atom, Compare, Condition, Fluent, Not, Or, linear_form,
+from ..expr import (NEGATED, And, Atom, Compare, Condition, Fluent, Not, Or, linear_form,
                          push_negation)
 from .names import Names, rational
 

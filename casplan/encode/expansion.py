@@ -39,7 +39,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 from ..errors import UnsupportedError
-from ..task.expr import Compare, Not, push_negation
+from ..expr import Compare, Not, push_negation
 from .conditions import Linear, requirement, with_room
 from .facts import Encoding
 from .names import rational

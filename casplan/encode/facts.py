@@ -13,7 +13,7 @@ from math import lcm
 
 from ..errors import UnsupportedError
 from ..record import field, record
-from ..task.expr import Fluent, comparisons_of, fluents_of, linear_form, uses_duration
+from ..expr import Fluent, comparisons_of, fluents_of, linear_form, uses_duration
 from ..task.model import DurativeAction, Effect, Task
 from .cascades import refiring
 from .conditions import ConditionFacts, Linear

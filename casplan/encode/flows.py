@@ -37,7 +37,7 @@ from math import lcm
 from ..errors import UnsupportedError
 from ..record import field, record
 from ..task.dynamics import Poly, antiderivative, closed_form, integral, total_rates
-from ..task.expr import Expr, Fluent, Num, Op, degree, fluents_of, linear_form, uses_duration
+from ..expr import Expr, Fluent, Num, Op, degree, fluents_of, linear_form, uses_duration
 from ..task.model import Rate
 from .names import rational
 

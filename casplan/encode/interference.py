@@ -20,7 +20,7 @@ from __future__ import annotations
 from collections import defaultdict
 
 from ..limits import checkpoint
-from ..task.expr import atoms_of, comparisons_of, fluents_of
+from ..expr import atoms_of, comparisons_of, fluents_of
 
 MAX_PAIRS = 256         # a resource with more clashing pairs is given by its sides
 

@@ -24,7 +24,7 @@ from fractions import Fraction
 
 from ..errors import UnsupportedError
 from ..record import record
-from ..task.expr import linear_form
+from ..expr import linear_form
 from ..task.model import TOTAL_TIME, Metric, Task
 from .facts import Encoding
 from .names import integer

@@ -9,7 +9,7 @@ counting them would cost grounding time in every step for nothing.
 """
 from __future__ import annotations
 
-from ..task.expr import Atom, Not, conjuncts
+from ..expr import Atom, Not, conjuncts
 from ..task.model import DurativeAction, Task
 
 

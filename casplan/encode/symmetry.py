@@ -25,7 +25,7 @@ from collections import Counter, defaultdict
 from fractions import Fraction
 
 from ..record import fields, is_record, record
-from ..task.expr import And, Atom, Compare, Fluent, Not, Num, Op, Or
+from ..expr import And, Atom, Compare, Fluent, Not, Num, Op, Or
 from ..task.model import Action, DurativeAction, Effect, Event, Invariant, Process, Task
 
 # Task fields that say nothing about what a plan can do

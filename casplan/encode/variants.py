@@ -16,7 +16,7 @@ from __future__ import annotations
 from fractions import Fraction
 from math import lcm
 
-from ..task.expr import Compare, Fluent, atoms_of, comparisons_of, linear_form
+from ..expr import Compare, Fluent, atoms_of, comparisons_of, linear_form
 from ..task.analysis import conditions
 from ..task.model import DurativeAction, Task
 from .conditions import dnf, linear

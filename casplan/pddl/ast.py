@@ -1,6 +1,6 @@
 """The lifted PDDL+ domain and problem as the parser produces them.
 
-Conditions and numeric expressions use the node classes of ``casplan.task.expr``
+Conditions and numeric expressions use the node classes of ``casplan.expr``
 with variables (``?g``) as arguments; the grounder substitutes objects for them.
 Positions are kept where a later stage may still have to report an error.
 """
@@ -10,7 +10,7 @@ from fractions import Fraction
 from typing import Union
 
 from ..record import field, record
-from ..task.expr import Atom, Condition, Expr, Fluent
+from ..expr import Atom, Condition, Expr, Fluent
 
 
 @record(frozen=True)

@@ -19,7 +19,7 @@ from fractions import Fraction
 from typing import Callable, Iterable, Mapping
 
 from ..errors import CasplanError, UnsupportedError, warn
-from ..task.expr import (ARITHMETIC, COMPARISONS, FUNCTIONS, MAX_EXPONENT, ONE, TRUE, Atom,
+from ..expr import (ARITHMETIC, COMPARISONS, FUNCTIONS, MAX_EXPONENT, ONE, TRUE, Atom,
                          Compare, Condition, DurationVar, Equal, Expr, Fluent, Not,
                          Num, Op, Quantified, decimal, in_range, make_and,
                          make_or, numbers_of, out_of_range, rough, simplify)

@@ -11,7 +11,7 @@ import math
 
 from ..plan import Plan, PlanStep
 from ..record import record
-from ..task.expr import Fluent
+from ..expr import Fluent
 from ..task.model import Task
 from ..validate.happenings import happenings
 from ..validate.report import Report

@@ -30,7 +30,7 @@ from fractions import Fraction
 
 from ..encode.flows import Context, FlowModel
 from ..task.dynamics import TIME, closed_form
-from ..task.expr import Fluent
+from ..expr import Fluent
 from . import polynomial as P
 from .polynomial import Poly
 from .system import EQ, GE, LE

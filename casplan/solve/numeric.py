@@ -27,7 +27,7 @@ import math
 from fractions import Fraction
 from operator import mul
 
-from ..task.expr import apply_float, as_float
+from ..expr import apply_float, as_float
 from . import polynomial as P
 from .polynomial import Poly
 from .system import EQ, LE

@@ -11,7 +11,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Callable, Mapping
 
-from ..task.expr import Expr, Fluent, Num, evaluate as evaluate_expr, fluents_of, simplify
+from ..expr import Expr, Fluent, Num, evaluate as evaluate_expr, fluents_of, simplify
 
 Mono = tuple[tuple[str, int], ...]
 Poly = dict[Mono, Fraction]

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections import Counter
 from typing import Iterator
 
-from .expr import (Atom, Condition, Expr, Fluent, atoms_of, comparisons_of, fluents_of,
+from ..expr import (Atom, Condition, Expr, Fluent, atoms_of, comparisons_of, fluents_of,
                    functions_of, linearity)
 from .model import TOTAL_TIME, Task
 from ..record import field, record

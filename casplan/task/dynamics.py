@@ -14,7 +14,7 @@ from fractions import Fraction
 from typing import Iterable, Mapping
 
 from .model import Rate
-from .expr import ZERO, DurationVar, Expr, Fluent, Num, Op, fluents_of, simplify
+from ..expr import ZERO, DurationVar, Expr, Fluent, Num, Op, fluents_of, simplify
 
 Poly = tuple[Expr, ...]       # coefficients of t**0, t**1, ...: expressions in the start values
 

@@ -15,7 +15,7 @@ from ..limits import checkpoint
 from ..pddl import ast
 from ..pddl.types import Types
 from . import model
-from .expr import (FALSE, TRUE, And, Atom, Compare, Condition, Equal, Fluent, Not, Num, Or,
+from ..expr import (FALSE, TRUE, And, Atom, Compare, Condition, Equal, Fluent, Not, Num, Or,
                    Quantified, compare_values, conjuncts, fluents_of, in_range, make_and, make_or,
                    numbers_of, out_of_range, rough, simplify, substitute)
 

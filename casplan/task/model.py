@@ -11,7 +11,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Callable, Iterator
 
-from .expr import Atom, Condition, Expr, Fluent, TRUE
+from ..expr import Atom, Condition, Expr, Fluent, TRUE
 from ..record import field, record
 
 

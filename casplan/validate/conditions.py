@@ -13,7 +13,7 @@ import math
 from typing import Callable, Mapping
 
 from ..semantics import EXACT_TOLERANCE, VAL, Semantics
-from ..task.expr import (And, Atom, Compare, Condition, Expr, Fluent, Not, Op, Or,
+from ..expr import (And, Atom, Compare, Condition, Expr, Fluent, Not, Op, Or,
                          apply_float, compare_values, evaluate)
 
 SLACK = float(VAL.slack)      # 1e-4

@@ -25,7 +25,7 @@ from fractions import Fraction
 from typing import Callable, Mapping
 
 from ..limits import checkpoint
-from ..task.expr import DurationVar, Expr, Fluent, Num, Op, as_float, compile_expr, fluents_of
+from ..expr import DurationVar, Expr, Fluent, Num, Op, as_float, compile_expr, fluents_of
 from .conditions import value
 from .poly import Poly, ZERO_POLY
 

@@ -13,7 +13,7 @@ from fractions import Fraction
 from ..errors import CasplanError
 from ..plan import Plan
 from ..record import record
-from ..task.expr import TRUE, Condition
+from ..expr import TRUE, Condition
 from ..task.model import DurativeAction, Effect, Task
 
 

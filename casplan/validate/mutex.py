@@ -14,7 +14,7 @@ from __future__ import annotations
 from typing import Sequence
 
 from ..record import record
-from ..task.expr import Condition, atoms_of, comparisons_of, fluents_of
+from ..expr import Condition, atoms_of, comparisons_of, fluents_of
 from ..task.model import Effect
 
 SHARED = -1                     # owner of a resource read by several members

@@ -21,7 +21,7 @@ from ..errors import CasplanError, warn
 from ..pddl.reader import MAX_NAME, read_source, shown_path
 from ..plan import Plan, PlanStep
 from ..semantics import VAL, Semantics
-from ..task.expr import decimal
+from ..expr import decimal
 from ..task.model import DurativeAction, Task
 
 _NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")

@@ -8,7 +8,7 @@ from fractions import Fraction
 from typing import Any
 
 from ..record import field, record
-from ..task.expr import Condition
+from ..expr import Condition
 
 # reasons that mean the input could not be validated at all (exit status 2)
 ERROR_CATEGORIES = {"undefined-value"}

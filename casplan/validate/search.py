@@ -16,7 +16,7 @@ from typing import Iterator
 
 from ..semantics import VAL, Semantics
 from ..semantics import EXACT_TOLERANCE
-from ..task.expr import Compare, Condition, compare_values, comparisons_of, conjuncts, fluents_of
+from ..expr import Compare, Condition, compare_values, comparisons_of, conjuncts, fluents_of
 from .conditions import (Undefined, comparer, exact_compare, holds, holds_if_defined,
                          violated_part)
 from .flow import Flow

@@ -25,7 +25,7 @@ from ..errors import CasplanError
 from ..limits import checkpoint
 from ..plan import Plan
 from ..semantics import VAL, Semantics
-from ..task.expr import (Compare, Condition, DurationVar, Fluent, Op,
+from ..expr import (Compare, Condition, DurationVar, Fluent, Op,
                          comparisons_of, fluents_of, make_and)
 from ..task.model import TOTAL_TIME, Effect, Task
 from .conditions import (Undefined, comparer, exact_compare, holds, holds_if_defined,

@@ -17,7 +17,7 @@ that depends on one that VAL may or may not consider.
 from __future__ import annotations
 
 from ..record import record
-from ..task.expr import And, Atom, Compare, Condition, Fluent, Not, Or, fluents_of
+from ..expr import And, Atom, Compare, Condition, Fluent, Not, Or, fluents_of
 
 
 @record(frozen=True)

@@ -1,18 +1,18 @@
-"""Numeric expressions and logical conditions shared by the parser, grounder,
-encoder and validator.
+"""Numbers and numeric expressions: the node classes and what is computed on them.
 
-One set of immutable node classes serves both the lifted domain (arguments may
-be variables such as ``?g``) and the ground task (all arguments are objects),
-so that grounding is a substitution and nothing downstream needs a second tree.
-Constants are exact rationals: the encoder hands them to an exact simplex, and
-the validator converts them to floats once.
+Numbers are exact rationals, but the validator simulates and the plan is
+printed in doubles: a number outside a double's normal range (or its text
+1e-999999999, whose exact value has a billion digits) is refused where it is
+written, and exact powers stop where their digits would explode. Grounding is
+a substitution (``substitute``), constant folding keeps values exact
+(``simplify``), and the encoder reads linear forms and degrees.
 """
 from __future__ import annotations
 
 import math
 import sys
 from fractions import Fraction
-from typing import Callable, Iterable, Iterator, Mapping, Union
+from typing import Callable, Iterator, Mapping, Union
 
 from ..record import record
 
@@ -62,15 +62,23 @@ Expr = Union[Num, Fluent, DurationVar, Op]
 ARITHMETIC = {"+", "-", "*", "/", "^", "neg"}
 FUNCTIONS = {"sin", "cos", "sqrt", "exp", "abs", "log"}
 
+ZERO = Num(Fraction(0))
+ONE = Num(Fraction(1))
+
+
+def num(value) -> Num:
+    return Num(Fraction(value))
+
+
+# --------------------------------------------------------------------------
+# numbers
+
 # Not in PDDL: closed-form integrals of sin, cos and exp use them
 # (casplan.task.dynamics), stated so that a rate of 0 divides nothing.
 INTERNAL: dict[str, Callable[[float], float]] = {
     "sinc": lambda z: math.sin(z) / z if z else 1.0,        # sin(z) / z
     "exprel": lambda z: math.expm1(z) / z if z else 1.0,    # (exp(z) - 1) / z
 }
-
-ZERO = Num(Fraction(0))
-ONE = Num(Fraction(1))
 
 
 def format_number(value: Fraction | float) -> str:
@@ -79,14 +87,6 @@ def format_number(value: Fraction | float) -> str:
     return repr(float(value))
 
 
-def num(value) -> Num:
-    return Num(Fraction(value))
-
-
-# Numbers are exact rationals, but the validator simulates and the plan is
-# printed in doubles: a number outside a double's normal range (or its text
-# 1e-999999999, whose exact value has a billion digits) is refused where it is
-# written, and exact powers stop where their digits would explode.
 LARGEST = Fraction(sys.float_info.max)
 SMALLEST = Fraction(sys.float_info.min)
 MAX_NUMBER_TEXT = 1000          # characters of one number
@@ -161,7 +161,7 @@ def apply_float(op: str, args: list[float]) -> float:
     return getattr(math, "fabs" if op == "abs" else op)(args[0])
 
 
-def _apply_exact(op: str, args: list[Fraction]) -> Fraction | None:
+def apply_exact(op: str, args: list[Fraction]) -> Fraction | None:
     """Exact value of ``op`` on rationals, or None when it is not rational."""
     if op == "+":
         return sum(args, Fraction(0))
@@ -187,6 +187,9 @@ def _apply_exact(op: str, args: list[Fraction]) -> Fraction | None:
         return abs(args[0])
     return None
 
+
+# --------------------------------------------------------------------------
+# computing on expressions
 
 def evaluate(expr: Expr, values: Mapping[Fluent, float], duration: float | None = None) -> float:
     """Float value of a ground expression; KeyError names an undefined fluent."""
@@ -273,71 +276,90 @@ def simplify(expr: Expr) -> Expr:
     if not isinstance(expr, Op):
         return expr
     args = [simplify(a) for a in expr.args]
-    op = expr.op
     if all(isinstance(a, Num) for a in args):
-        value = _apply_exact(op, [a.value for a in args])
-        if value is not None:
-            return Num(value)
-        return Op(op, tuple(args))
-    if op == "+":
-        flat: list[Expr] = []
-        const = Fraction(0)
-        for a in args:
-            for b in (a.args if isinstance(a, Op) and a.op == "+" else (a,)):
-                if isinstance(b, Num):
-                    const += b.value
-                else:
-                    flat.append(b)
-        if const != 0:
-            flat.append(Num(const))
-        if not flat:
-            return ZERO
-        return flat[0] if len(flat) == 1 else Op("+", tuple(flat))
-    if op == "-":
-        if len(args) == 1:
-            return simplify(Op("neg", tuple(args)))
-        rest = [a for a in args[1:] if not (isinstance(a, Num) and a.value == 0)]
-        if not rest:
-            return args[0]
-        if isinstance(args[0], Num) and args[0].value == 0 and len(rest) == 1:
-            return simplify(Op("neg", (rest[0],)))
-        return Op("-", (args[0],) + tuple(rest))
-    if op == "neg":
-        (a,) = args
-        if isinstance(a, Op) and a.op == "neg":
-            return a.args[0]
-        return Op("neg", (a,))
-    if op == "*":
-        flat = []
-        const = Fraction(1)
-        for a in args:
-            for b in (a.args if isinstance(a, Op) and a.op == "*" else (a,)):
-                if isinstance(b, Num):
-                    const *= b.value
-                else:
-                    flat.append(b)
-        if const == 0:
-            return ZERO
-        if not flat:
-            return Num(const)
-        if const != 1:
-            flat.insert(0, Num(const))
-        return flat[0] if len(flat) == 1 else Op("*", tuple(flat))
-    if op == "/":
-        a, b = args
-        if isinstance(b, Num) and b.value == 1:
-            return a
-        if isinstance(a, Num) and a.value == 0 and isinstance(b, Num) and b.value != 0:
-            return ZERO
-        return Op("/", (a, b))
-    if op == "^":
-        a, b = args
-        if isinstance(b, Num) and b.value == 1:
-            return a
-        if isinstance(b, Num) and b.value == 0:
-            return ONE
-        return Op("^", (a, b))
-    return Op(op, tuple(args))
+        value = apply_exact(expr.op, [a.value for a in args])
+        return Op(expr.op, tuple(args)) if value is None else Num(value)
+    rule = _SIMPLIFY.get(expr.op)
+    return rule(args) if rule else Op(expr.op, tuple(args))
+
+
+def _operands(op: str, args: list[Expr]) -> tuple[list[Expr], list[Fraction]]:
+    """The operands of ``args`` with nested ``op`` flattened, constants apart."""
+    terms: list[Expr] = []
+    constants: list[Fraction] = []
+    for a in args:
+        for b in (a.args if isinstance(a, Op) and a.op == op else (a,)):
+            if isinstance(b, Num):
+                constants.append(b.value)
+            else:
+                terms.append(b)
+    return terms, constants
+
+
+def _simplify_sum(args: list[Expr]) -> Expr:
+    terms, constants = _operands("+", args)
+    const = sum(constants, Fraction(0))
+    if const != 0:
+        terms.append(Num(const))
+    if not terms:
+        return ZERO
+    return terms[0] if len(terms) == 1 else Op("+", tuple(terms))
+
+
+def _simplify_difference(args: list[Expr]) -> Expr:
+    if len(args) == 1:
+        return simplify(Op("neg", tuple(args)))
+    rest = [a for a in args[1:] if not (isinstance(a, Num) and a.value == 0)]
+    if not rest:
+        return args[0]
+    if isinstance(args[0], Num) and args[0].value == 0 and len(rest) == 1:
+        return simplify(Op("neg", (rest[0],)))
+    return Op("-", (args[0],) + tuple(rest))
+
+
+def _simplify_negation(args: list[Expr]) -> Expr:
+    (a,) = args
+    if isinstance(a, Op) and a.op == "neg":
+        return a.args[0]
+    return Op("neg", (a,))
+
+
+def _simplify_product(args: list[Expr]) -> Expr:
+    factors, constants = _operands("*", args)
+    const = Fraction(1)
+    for c in constants:
+        const *= c
+    if const == 0:
+        return ZERO
+    if not factors:
+        return Num(const)
+    if const != 1:
+        factors.insert(0, Num(const))
+    return factors[0] if len(factors) == 1 else Op("*", tuple(factors))
+
+
+def _simplify_quotient(args: list[Expr]) -> Expr:
+    a, b = args
+    if isinstance(b, Num) and b.value == 1:
+        return a
+    if isinstance(a, Num) and a.value == 0 and isinstance(b, Num) and b.value != 0:
+        return ZERO
+    return Op("/", (a, b))
+
+
+def _simplify_power(args: list[Expr]) -> Expr:
+    a, b = args
+    if isinstance(b, Num) and b.value == 1:
+        return a
+    if isinstance(b, Num) and b.value == 0:
+        return ONE
+    return Op("^", (a, b))
+
+
+_SIMPLIFY: dict[str, Callable[[list[Expr]], Expr]] = {
+    "+": _simplify_sum, "-": _simplify_difference, "neg": _simplify_negation,
+    "*": _simplify_product, "/": _simplify_quotient, "^": _simplify_power,
+}
 
 
 # --------------------------------------------------------------------------
@@ -424,188 +446,14 @@ def linear_form(expr: Expr) -> tuple[dict[Fluent, Fraction], Fraction] | None:
         if c2:
             return None
         if not c:
-            value = _apply_exact("^", [k, k2])
+            value = apply_exact("^", [k, k2])
             return None if value is None else ({}, value)
         if k2 == 1:
             return c, k
         return None
     if not any(c for c, _ in parts):
-        value = _apply_exact(op, [k for _, k in parts])
+        value = apply_exact(op, [k for _, k in parts])
         return None if value is None else ({}, value)
     return None
 
 
-# --------------------------------------------------------------------------
-# conditions
-
-@record(frozen=True, slots=True)
-class Atom:
-    """A Boolean fluent ``(predicate arg ...)``, or a static fact."""
-    name: str
-    args: tuple[str, ...] = ()
-
-    def __str__(self) -> str:
-        return "(" + " ".join((self.name,) + self.args) + ")"
-
-
-@record(frozen=True, slots=True)
-class Not:
-    arg: "Condition"
-
-    def __str__(self) -> str:
-        return f"(not {self.arg})"
-
-
-@record(frozen=True, slots=True)
-class And:
-    args: tuple["Condition", ...]
-
-    def __str__(self) -> str:
-        return "(and " + " ".join(map(str, self.args)) + ")" if self.args else "(and)"
-
-
-@record(frozen=True, slots=True)
-class Or:
-    args: tuple["Condition", ...]
-
-    def __str__(self) -> str:
-        return "(or " + " ".join(map(str, self.args)) + ")" if self.args else "(or)"
-
-
-COMPARISONS = ("<", "<=", "=", ">=", ">")
-NEGATED = {"<": ">=", "<=": ">", "=": "!=", ">=": "<", ">": "<=", "!=": "="}
-
-
-@record(frozen=True, slots=True)
-class Compare:
-    """A numeric comparison ``(op left right)``."""
-    op: str
-    left: Expr
-    right: Expr
-
-    def __str__(self) -> str:
-        return f"({self.op} {self.left} {self.right})"
-
-    def difference(self) -> Expr:
-        """``left - right``: the condition is ``difference() op 0``."""
-        return simplify(Op("-", (self.left, self.right)))
-
-
-@record(frozen=True, slots=True)
-class Equal:
-    """Object equality ``(= ?x ?y)``; disappears when grounded."""
-    left: str
-    right: str
-
-    def __str__(self) -> str:
-        return f"(= {self.left} {self.right})"
-
-
-@record(frozen=True, slots=True)
-class Quantified:
-    """``exists`` / ``forall`` over typed variables; expanded when grounded."""
-    kind: str
-    params: tuple[tuple[str, str], ...]
-    body: "Condition"
-
-    def __str__(self) -> str:
-        ps = " ".join(f"{v} - {t}" for v, t in self.params)
-        return f"({self.kind} ({ps}) {self.body})"
-
-
-Condition = Union[Atom, Not, And, Or, Compare, Equal, Quantified]
-
-TRUE = And(())
-FALSE = Or(())
-
-
-def conjuncts(cond: Condition) -> Iterator[Condition]:
-    if isinstance(cond, And):
-        for a in cond.args:
-            yield from conjuncts(a)
-    else:
-        yield cond
-
-
-def make_and(parts: Iterable[Condition]) -> Condition:
-    flat: list[Condition] = []
-    for p in parts:
-        if p == FALSE:
-            return FALSE
-        for q in conjuncts(p):
-            if q not in flat:
-                flat.append(q)
-    return flat[0] if len(flat) == 1 else And(tuple(flat))
-
-
-def make_or(parts: Iterable[Condition]) -> Condition:
-    flat: list[Condition] = []
-    for p in parts:
-        if p == TRUE:
-            return TRUE
-        for q in (p.args if isinstance(p, Or) else (p,)):
-            if q not in flat:
-                flat.append(q)
-    return flat[0] if len(flat) == 1 else Or(tuple(flat))
-
-
-def compare_values(op: str, left: float, right: float, slack: float = 0.0) -> bool:
-    """Comparison with an absolute slack, as VAL does (it uses 1e-4)."""
-    if op == "<":
-        return left < right + slack
-    if op == "<=":
-        return left <= right + slack
-    if op == ">":
-        return left > right - slack
-    if op == ">=":
-        return left >= right - slack
-    if op == "=":
-        return abs(left - right) <= slack
-    if op == "!=":
-        return abs(left - right) > slack
-    raise ValueError(op)
-
-
-def atoms_of(cond: Condition) -> Iterator[tuple[Atom, bool]]:
-    """Boolean literals of a condition with their polarity (True = positive)."""
-    def walk(c: Condition, positive: bool):
-        if isinstance(c, Atom):
-            yield c, positive
-        elif isinstance(c, Not):
-            yield from walk(c.arg, not positive)
-        elif isinstance(c, (And, Or)):
-            for a in c.args:
-                yield from walk(a, positive)
-        elif isinstance(c, Quantified):
-            yield from walk(c.body, positive)
-    yield from walk(cond, True)
-
-
-def comparisons_of(cond: Condition) -> Iterator[Compare]:
-    if isinstance(cond, Compare):
-        yield cond
-    elif isinstance(cond, Not):
-        yield from comparisons_of(cond.arg)
-    elif isinstance(cond, (And, Or)):
-        for a in cond.args:
-            yield from comparisons_of(a)
-    elif isinstance(cond, Quantified):
-        yield from comparisons_of(cond.body)
-
-
-def push_negation(cond: Condition, negate: bool = False) -> Condition:
-    """Negation normal form: ``not`` only on atoms; negated comparisons flipped."""
-    if isinstance(cond, Not):
-        return push_negation(cond.arg, not negate)
-    if isinstance(cond, And):
-        parts = [push_negation(a, negate) for a in cond.args]
-        return make_or(parts) if negate else make_and(parts)
-    if isinstance(cond, Or):
-        parts = [push_negation(a, negate) for a in cond.args]
-        return make_and(parts) if negate else make_or(parts)
-    if isinstance(cond, Compare) and negate:
-        return Compare(NEGATED[cond.op], cond.left, cond.right)
-    if isinstance(cond, Quantified):
-        kind = {"exists": "forall", "forall": "exists"}[cond.kind] if negate else cond.kind
-        return Quantified(kind, cond.params, push_negation(cond.body, negate))
-    return Not(cond) if negate else cond
