@@ -6,15 +6,11 @@ rounded twice; the standard text format prints three decimals by default,
 ``str`` the exact values. A plan that ends by waiting after its last happening
 (``--semantics exact``) has an ``end``, printed as the last line ``T: @PlanEND``
 (the form ENHSP's validator reads).
-
-Called, this module plans: ``casplan.plan(task, max_steps=20)`` (see ``__call__``).
 """
 from __future__ import annotations
 
-import sys
 from fractions import Fraction
 
-from . import CallableModule
 from .record import record
 
 
@@ -85,16 +81,3 @@ class Plan:
         end = "" if self.end is None else f"{exact(self.end)}: @PlanEND\n"
         return "".join(f"{step}\n" for step in self) + end
 
-
-def __call__(task, options=None, on_progress=None, **fields):
-    """Plan for ``task``: ``casplan.planner.plan`` with ``options``, or with
-    PlannerOptions made of ``fields`` (``max_steps=20``, ``time_limit=60``, ...)."""
-    from .planner import PlannerOptions, plan
-    if options is None:
-        options = PlannerOptions(**fields)
-    elif fields:
-        raise TypeError("give either options or PlannerOptions fields, not both")
-    return plan(task, options, on_progress)
-
-
-sys.modules[__name__].__class__ = CallableModule

@@ -1,5 +1,5 @@
-"""The Python API at the top level: casplan.load_task, casplan.plan and
-casplan.validate, imported on first use; plans that iterate, count and print
+"""The Python API at the top level: casplan.load_task, casplan.plan_task and
+casplan.validate_plan, imported on first use; plans that iterate, count and print
 their exact times (on the project's own tank fixture)."""
 import subprocess
 import sys
@@ -8,19 +8,19 @@ from pathlib import Path
 
 import casplan
 from casplan.plan import Plan, PlanStep
+from casplan.validate import read_plan
 
 TANK = Path(__file__).parent / "data" / "tank"
 
 
 def test_load_plan_validate_from_the_top_level():
     task = casplan.load_task(TANK / "domain.pddl", TANK / "problem.pddl")
-    result = casplan.plan(task, max_steps=6)
+    result = casplan.plan_task(task, max_steps=6)
     assert result.status == "plan" and len(result.plan) == 3
     assert [step.name for step in result.plan] == ["open-valve", "stir", "close-valve"]
-    assert casplan.validate(task, result.plan).valid
-    again = casplan.validate.read_plan(str(result.plan), task)
+    assert casplan.validate_plan(task, result.plan).valid
+    again = read_plan(str(result.plan), task)
     assert [(s.time, s.name, s.duration) for s in again] == [(s.time, s.name, s.duration) for s in result.plan]
-    assert casplan.plan.Plan is Plan
 
 
 def test_importing_casplan_imports_nothing_else():

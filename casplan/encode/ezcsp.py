@@ -15,6 +15,13 @@ from clingo.backend import Observer
 from .facts import Encoding
 from .program import single_shot
 
+# clingo-lpx's constraint language, so that the program parses without it
+LP_THEORY = """#theory lp {
+    sum_term { - : 3, unary; * : 1, binary, left; / : 1, binary, left };
+    &sum/0 : sum_term, {<=,=,>=}, sum_term, head
+}.
+"""
+
 
 class _Rules(Observer):
     def __init__(self) -> None:
@@ -26,7 +33,6 @@ class _Rules(Observer):
 
 
 def ezcsp(encoding: Encoding, steps: int) -> str:
-    from ..solve.ezcsp import LP_THEORY
     text = single_shot(encoding, steps)
     asp: list[str] = []
 

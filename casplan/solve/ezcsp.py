@@ -11,20 +11,13 @@ this enumerates many answer sets: that is the point of the comparison. It says
 from __future__ import annotations
 
 import time
-from fractions import Fraction
 
 import clingo
-from clingolpx import ClingoLPXTheory
 
+from ..encode.ezcsp import LP_THEORY
 from ..encode.facts import Encoding
+from .linear import solve_linear_system
 from .lpx import Answer, IncrementalSolver
-
-# clingo-lpx's constraint language, so that the program parses without it
-LP_THEORY = """#theory lp {
-    sum_term { - : 3, unary; * : 1, binary, left; / : 1, binary, left };
-    &sum/0 : sum_term, {<=,=,>=}, sum_term, head
-}.
-"""
 
 
 class Constraint:
@@ -91,24 +84,6 @@ class GenerateAndTest(IncrementalSolver):
 
     def statistics(self) -> dict:
         return {**super().statistics(), "answer sets tested": self.tested}
-
-
-def solve_linear_system(constraints: list[str]) -> dict[str, Fraction] | None:
-    """A solution of a linear system (clingo-lpx on the constraints alone)."""
-    theory = ClingoLPXTheory()
-    control = clingo.Control(["--warn=none"])
-    theory.register(control)
-    control.add("base", [], "\n".join(constraints))
-    control.ground([("base", [])])
-    theory.prepare(control)
-    found = []
-
-    def on_model(model):
-        theory.on_model(model)
-        found.append({str(k): Fraction(v.string) for k, v in theory.assignment(model.thread_id)})
-
-    control.solve(on_model=on_model)
-    return found[0] if found else None
 
 
 class _NoTheory:

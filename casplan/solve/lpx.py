@@ -44,6 +44,7 @@ class IncrementalSolver:
         self.theory.register(self.control)
         self.nonlinear = self.approximation = None
         if encoding.flows.nonlinear:
+            # lazy: the non-linear theory's modules take 10 ms to import, and linear tasks never need them
             from .nonlinear import NonlinearTheory
             if encoding.flows.approximate:
                 from .approximate import Approximation

@@ -29,6 +29,8 @@ from ..encode.flows import FlowModel
 from ..encode.names import integer
 from . import polynomial as P
 from .polynomial import Poly
+from .linear import solve_linear_system
+from .numeric import solve as numeric
 from .system import EQ, Residual, System, all_reasons
 from ..record import record
 
@@ -150,7 +152,6 @@ class NonlinearTheory:
                 return None, True, residual.values(free)
         # a numerical solution is enough: the plan is validated anyway, and it
         # spares loading Z3 where the search never needs a proof from it
-        from .numeric import solve as numeric
         start = _solve_linear([c for c in residual.constraints if P.degree(c[0]) <= 1]) or {}
         # exact flows aim 1e-3 (relative) inside their bounds too: a fuel level
         # that just meets a checkpoint dips below 0 right beside it, and the
@@ -168,7 +169,7 @@ class NonlinearTheory:
             self.stats["numeric failures"] += 1
             return all_reasons(residual.constraints), False, None
         self.stats["z3 calls"] += 1
-        from .z3check import solve
+        from .z3check import solve      # lazy: loading Z3 takes longer than most plans
         timeout = CHECK_TIMEOUT_MS
         if self.deadline is not None:
             timeout = min(timeout, int(1000 * (self.deadline - time.perf_counter())))
@@ -228,7 +229,6 @@ class NonlinearTheory:
 
 def _solve_linear(constraints) -> dict[str, Fraction] | None:
     """A solution of a linear residual (clingo-lpx on it alone), or None."""
-    from .ezcsp import solve_linear_system
     lines = []
     for p, op, *_ in constraints:
         terms = [f"{integer(c.numerator)}/{integer(c.denominator)}*{m[0][0]}" for m, c in p.items() if m]
