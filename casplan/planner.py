@@ -7,9 +7,9 @@ reported. Where an invariant fails, or an event fires or a process switches,
 inside a step, the step is expanded at that instant (new numeric variables for
 the fluents there, the condition as a constraint on them); where the plan
 relied on discretised flows, their sub-steps are made finer; otherwise the
-candidate is forbidden; and the horizon is solved again (casplan/encode/
-expansion.py). No plan at a horizon means the next one is tried. The semantics
-(casplan/semantics.py) is the encoding's and the validator's alike: under
+candidate is forbidden; and the horizon is solved again (casplan/refine/: each
+answer is decoded there, and the refinement decided). No plan at a horizon
+means the next one is tried. The semantics (casplan/semantics.py) is the encoding's and the validator's alike: under
 ``exact`` the last step of a plan may be a wait, whose end is the plan's end.
 
 A plan is returned only with a text that is valid as it reads: times printed
@@ -28,11 +28,15 @@ from typing import Callable
 from .encode.facts import VARIANTS, Encoding, Options, encode
 from .encode.objective import Objective, objective
 from .errors import UnsupportedError
-from .plan import Plan, PlanStep
+from .plan import Plan
 from .record import field, record
+from .refine.answer import Decoded, decode, timed_plan
+from .refine.expansion import KINDS, Refinement, Refiner
 from .semantics import SEMANTICS, VAL, Semantics, semantics as semantics_named
-from .task.model import TOTAL_TIME, DurativeAction, Task
-from .validate import validate
+from .solve.lpx import IncrementalSolver
+from .task.model import TOTAL_TIME, Task
+from .validate import read_plan, validate
+from .validate.report import Report
 
 MAX_EXPANSIONS = 20
 DEFAULT_VARIANT = "estim"      # same as basic where no fluent is tracked; see bench/RESULTS.md
@@ -221,10 +225,10 @@ class _Search:
         self.statistics = self.solver.statistics if options.statistics else dict
         self.times["setup"] = self.solver.setup_time
         self.progress: list[Progress] = []
-        self.refinements = {"checkpoint": 0, "discretise": 0, "room": 0, "forbid": 0}
-        self.seen: dict = {}      # where unforeseen switches got checkpoints (expansion.refinement)
-        self.rooms: dict = {}     # requirements given room (expansion.room)
+        self.refiner = Refiner(self.encoding, self.solver.approximation)
+        self.refinements = dict.fromkeys(KINDS, 0)   # kind -> how many were made
         self.unprintable = None   # (steps, why) of the last plan that broke once printed
+        self.within_slack = None  # (Result, why): the horizon's first plan valid only within VAL's slack
         self.abandoned: list[int] = []   # horizons given up after MAX_EXPANSIONS refinements
         self.approximate = False         # a plan relied on discretised flows
 
@@ -249,62 +253,79 @@ class _Search:
         left (None); a rejected candidate refines the encoding and the horizon is
         solved again. A plan valid as printed only within VAL's slack is kept,
         and returned, with a note, if no plan with room is found at the horizon."""
-        solver, deadline = self.solver, self.deadline
-        within_slack = None       # (the Result, why) of the first such plan
-        ground = solver.extend(steps - 1, deadline=deadline.end)
+        ground = self.solver.extend(steps - 1, deadline=self.deadline.end)
+        self.within_slack = None
         for _ in range(MAX_EXPANSIONS + 1):
-            if deadline.passed():
+            if self.deadline.passed():
                 self.note(Progress(steps, "timeout", ground, 0.0, {}))
-                return self.slack_only(*within_slack) if within_slack else \
-                    self.result(None, "timeout", steps, "time limit reached")
-            status, answer, solve_time = solver.solve(deadline.left())
-            if status == "timeout":
-                self.note(Progress(steps, "timeout", ground, solve_time, self.statistics()))
-                return self.slack_only(*within_slack) if within_slack else \
-                    self.result(None, "timeout", steps, "time limit reached")
-            if status == "unsat":
-                self.note(Progress(steps, "no plan", ground, solve_time, self.statistics()))
-                return self.slack_only(*within_slack) if within_slack else None
-            found = extract(self.encoding, answer)
-            checked = time.perf_counter()
-            report = validate(self.task, found, self.options.tolerance, self.semantics)
-            text = printed = None
-            if report.valid:
-                text, printed = printable(self.task, found, self.options.tolerance,
-                                          self.semantics)
-            self.times["validate"] = self.times.get("validate", 0.0) + time.perf_counter() - checked
-            if text is not None:
-                done = self.accepted(found, steps, report, answer, text)
-                if printed is None:
-                    self.note(Progress(steps, "plan", ground, solve_time, self.statistics()))
-                    return done
-                within_slack = within_slack or (done, printed.message)
-            elif printed is not None:
-                self.unprintable = (steps, printed.message)
-            if printed is not None:
-                report = printed
-            what = "rejected" if text is None else "has no room"
-            self.note(Progress(steps, f"{what}{' once printed' if printed else ''} "
-                               f"({report.category}: {report.message})",
-                               ground, solve_time, self.statistics()))
-            if printed is None:
-                ground = self.refine(answer, report)
-                continue
-            started = time.perf_counter()
-            from .encode.expansion import forbid, room
-            step = room(self.encoding, report, len(self.progress), self.rooms)
-            if step is None and text is not None:
-                return self.slack_only(*within_slack)
-            self.apply(step or forbid(self.encoding, answer, len(self.progress)))
-            ground = time.perf_counter() - started
+                return self.out_of_time(steps)
+            status, answer, solve_time = self.solver.solve(self.deadline.left())
+            if status != "sat":
+                self.note(Progress(steps, "timeout" if status == "timeout" else "no plan",
+                                   ground, solve_time, self.statistics()))
+                return self.out_of_time(steps) if status == "timeout" else self.exhausted()
+            done, ground = self.candidate(steps, decode(answer), ground, solve_time)
+            if done is not None:
+                return done
         self.abandoned.append(steps)
-        return self.slack_only(*within_slack) if within_slack else None
+        return self.exhausted()
 
-    def accepted(self, found: Plan, steps: int, report, answer, text: str) -> Result:
+    def out_of_time(self, steps: int) -> Result:
+        return self.slack_only(*self.within_slack) if self.within_slack else \
+            self.result(None, "timeout", steps, "time limit reached")
+
+    def exhausted(self) -> Result | None:
+        """The end of a horizon without a plan valid with room to spare."""
+        return self.slack_only(*self.within_slack) if self.within_slack else None
+
+    def candidate(self, steps: int, decoded: Decoded, ground: float,
+                  solve_time: float) -> tuple[Result | None, float]:
+        """Validate the candidate ``decoded``: the Result to return (a plan, or
+        one valid only within VAL's slack once nothing better can be found), or
+        None after refining the encoding, with the time the refinement took."""
+        found = timed_plan(self.encoding, decoded)
+        report, text, printed = self.check(found)
+        if text is not None:
+            done = self.accepted(found, steps, report, decoded, text)
+            if printed is None:
+                self.note(Progress(steps, "plan", ground, solve_time, self.statistics()))
+                return done, ground
+            self.within_slack = self.within_slack or (done, printed.message)
+        elif printed is not None:
+            self.unprintable = (steps, printed.message)
+        what = "rejected" if text is None else "has no room"
+        shown = printed or report
+        self.note(Progress(steps, f"{what}{' once printed' if printed else ''} "
+                           f"({shown.category}: {shown.message})",
+                           ground, solve_time, self.statistics()))
+        started = time.perf_counter()
+        count = len(self.progress)
+        if printed is None:
+            step = self.refiner.rejected(decoded, report, count)
+        else:
+            step = self.refiner.unprintable(printed, count)
+            if step is None and text is not None:
+                return self.slack_only(*self.within_slack), ground
+            step = step or self.refiner.forbid(decoded, count)
+        self.apply(step)
+        return None, time.perf_counter() - started
+
+    def check(self, found: Plan) -> tuple[Report, str | None, Report | None]:
+        """The validator's report on ``found`` and, if valid, how it fares once
+        printed (``printable``)."""
+        checked = time.perf_counter()
+        report = validate(self.task, found, self.options.tolerance, self.semantics)
+        text = printed = None
+        if report.valid:
+            text, printed = printable(self.task, found, self.options.tolerance, self.semantics)
+        self.times["validate"] = self.times.get("validate", 0.0) + time.perf_counter() - checked
+        return report, text, printed
+
+    def accepted(self, found: Plan, steps: int, report: Report, decoded: Decoded,
+                 text: str) -> Result:
         """The Result of a plan validated as printed in ``text``."""
         contexts = self.encoding.flows.contexts
-        approximate = any(a.name == "inflow" and not contexts[a.arguments[0].number].exact
-                          for a in answer.atoms)
+        approximate = any(not contexts[i.context].exact for i in decoded.inflows)
         self.approximate |= approximate
         done = self.result(found, "plan", steps, report=report, text=text,
                            flows=f"approximate ({self.solver.approximation.describe()})"
@@ -321,17 +342,7 @@ class _Search:
                         f"no plan with room to spare was found with {done.steps} steps")
         return done
 
-    def refine(self, answer, report) -> float:
-        """Refine the encoding after ``report`` rejected ``answer``; the time it took."""
-        started = time.perf_counter()
-        from .encode.expansion import forbid, refinement    # (most plans need none)
-        step = refinement(self.encoding, answer, report, len(self.progress), self.seen)
-        if step.kind == "discretise" and not self.solver.approximation.refine():
-            step = forbid(self.encoding, answer, len(self.progress))
-        self.apply(step)
-        return time.perf_counter() - started
-
-    def apply(self, step) -> None:
+    def apply(self, step: Refinement) -> None:
         self.refinements[step.kind] += 1
         if step.kind != "discretise":
             self.solver.refine(step.text, step.parts)
@@ -347,19 +358,24 @@ class _Search:
             message = (f"no plan found with at most {last} steps (the search gave up on "
                        f"{_horizons(self.abandoned)} after {MAX_EXPANSIONS} refinements each, "
                        "so a plan there is not ruled out)")
-        # whether waiting would reach the goal only explains the failure, and it is
-        # a search of its own at the largest horizon: it gets as long as the
-        # planning took, at least a second, and nothing past the deadline
-        deadline = self.deadline
-        explaining = max(1.0, time.perf_counter() - deadline.began)
-        if deadline.end is not None:
-            explaining = min(explaining, deadline.left())
-        if self.task.processes and not self.semantics.end_by_waiting and not deadline.passed() \
-                and self.solver.solve_ending_by_waiting(explaining):
+        if self.ends_by_waiting():
             message += (f"; with {last} steps the goal is reached only by waiting after the last "
                         "happening, and a PDDL+ plan ends at its last happening (as in VAL; "
                         "--semantics exact lets it end by waiting)")
         return self.result(None, "bound", last, message)
+
+    def ends_by_waiting(self) -> bool:
+        """Whether the largest horizon has a plan once plans may end by waiting
+        (asked for tasks with processes, under VAL's semantics). That only
+        explains the failure, and is a search of its own: it gets as long as the
+        planning took, at least a second, and nothing past the deadline."""
+        deadline = self.deadline
+        if not self.task.processes or self.semantics.end_by_waiting or deadline.passed():
+            return False
+        explaining = max(1.0, time.perf_counter() - deadline.began)
+        if deadline.end is not None:
+            explaining = min(explaining, deadline.left())
+        return self.solver.solve_ending_by_waiting(explaining)
 
     def finish(self, best: Result, optimality: str) -> Result:
         """The best plan, with what the search proved about it (its progress and
@@ -393,33 +409,12 @@ def _solver(encoding: Encoding, options: PlannerOptions):
         if encoding.flows.nonlinear:
             raise UnsupportedError("the generate-and-test solver (--solver ezcsp) has linear "
                                    "constraints only; this task has non-linear change")
-        from .solve.ezcsp import GenerateAndTest
+        from .solve.ezcsp import GenerateAndTest    # lazy: only --solver ezcsp needs it (1 ms)
         return GenerateAndTest(encoding)
-    from .solve.lpx import IncrementalSolver
     arguments = ["--heuristic=Domain"] if "#heuristic" in encoding.base else []  # heur, eager
     if options.threads > 1:
         arguments.append(f"--parallel-mode={options.threads}")
     return IncrementalSolver(encoding, arguments)
-
-
-def extract(encoding: Encoding, answer) -> Plan:
-    """The timed plan of an answer set: planned happenings at the end times of
-    their steps; each copy of a durative action lasts from its start to its own
-    end (``ends(D,S,T)``: the copy started at step S ends at step T; copies
-    that overlap end in any order). Where the plan may end by waiting, it ends
-    at the end of the last step, if that is after its last happening."""
-    tend = {int(k[5:-1]): v for k, v in answer.values.items() if k.startswith("tend(")}
-    steps = [PlanStep(tend[s], encoding.operators[str(h)].name) for h, s in answer.occurs()
-             if str(h) in encoding.operators]
-    for atom in answer.atoms:
-        if atom.name == "ends":
-            term, start, end = str(atom.arguments[0]), atom.arguments[1].number, atom.arguments[2].number
-            op: DurativeAction = encoding.operators[term]
-            steps.append(PlanStep(tend[start], op.name, tend[end] - tend[start]))
-    found = Plan(tuple(sorted(steps, key=lambda p: (p.time, p.name))))
-    if encoding.options.end_by_waiting and tend[max(tend)] > found.makespan():
-        return Plan(found.steps, tend[max(tend)])
-    return found
 
 
 def printable(task: Task, plan: Plan, tolerance: float, semantics: Semantics = VAL):
@@ -428,7 +423,6 @@ def printable(task: Task, plan: Plan, tolerance: float, semantics: Semantics = V
     report)``, one valid only within that slack, with the strict validator's
     report; ``(None, report)``, none valid (its validity hinged on exact
     rational times), with the report of the printed plan."""
-    from .validate import read_plan
     within_slack = None
     for text in (format_plan(plan), plan.format(12)):
         written = read_plan(text, task, semantics=semantics)

@@ -10,7 +10,8 @@ import pytest
 
 from casplan.encode.facts import encode
 from casplan.encode.overlap import overlapping
-from casplan.planner import PlannerOptions, extract, format_plan, plan
+from casplan.planner import PlannerOptions, format_plan, plan
+from casplan.refine.answer import decode, timed_plan
 from casplan.solve.lpx import Answer
 from casplan.task import load_task
 from casplan.validate import read_plan, validate
@@ -88,8 +89,10 @@ def test_each_end_is_paired_with_its_own_start():
     ends = [("window", 0, 4), ("pump", 1, 4), ("pump", 2, 3)]
     atoms = [clingo.Function("ends", [clingo.Function(d), clingo.Number(s), clingo.Number(e)])
              for d, s, e in ends]
-    tend = {"tend(0)": 0, "tend(1)": Fraction(1, 2), "tend(2)": 1, "tend(3)": 9, "tend(4)": 12}
-    found = extract(encoding, Answer(atoms, {k: Fraction(v) for k, v in tend.items()}))
+    ends = [Fraction(0), Fraction(1, 2), Fraction(1), Fraction(9), Fraction(12)]
+    times = {**{f"tend({i})": t for i, t in enumerate(ends)},
+             **{f"tstart({i})": t for i, t in enumerate([Fraction(0)] + ends[:-1])}}
+    found = timed_plan(encoding, decode(Answer(atoms, times)))
     assert [(s.name, s.time, s.duration) for s in found.steps] == [
         ("window", 0, 12), ("pump", Fraction(1, 2), Fraction(23, 2)), ("pump", 1, 8)]
 

@@ -4,9 +4,9 @@ from fractions import Fraction
 
 import pytest
 
-from casplan.encode.expansion import POINTS, refinement
 from casplan.encode.facts import encode
-from casplan.planner import extract
+from casplan.refine.answer import decode, timed_plan
+from casplan.refine.expansion import POINTS, refinement
 from casplan.solve.lpx import IncrementalSolver
 from casplan.task.expr import Compare, num
 from casplan.validate.report import Report
@@ -32,7 +32,7 @@ def test_checkpoint_constrains_the_fluents_inside_a_step(bound):
     condition = Compare(">=", FUEL, num(bound))
     report = Report(False, "invariant", "made up", time=end, condition=condition,
                     source="(generate gen)", instant=float(instant))
-    step = refinement(encoding, answer, report, 1)
+    step = refinement(encoding, decode(answer), report, 1)
     assert step.kind == "checkpoint"
     solver.refine(step.text, step.parts)
     status, answer = solver.solve(30)[:2]
@@ -49,20 +49,20 @@ def test_other_rejections_forbid_the_candidate():
     encoding = encode(generator_task(fuel=960, tanks=("tank1", "tank2")))
     solver = IncrementalSolver(encoding)
     status, answer = first_answer(solver, 2)
-    before = extract(encoding, answer)
+    before = timed_plan(encoding, decode(answer))
     report = Report(False, "goal-not-satisfied", "made up", time=Fraction(1000))
-    step = refinement(encoding, answer, report, 1)
+    step = refinement(encoding, decode(answer), report, 1)
     assert step.kind == "forbid"
     solver.refine(step.text, step.parts)
     status, answer = solver.solve(30)[:2]
-    assert status == "unsat" or extract(encoding, answer) != before
+    assert status == "unsat" or timed_plan(encoding, decode(answer)) != before
 
 
 def test_a_switch_near_the_start_of_a_discretised_step_gets_checkpoints_first():
     """Just before the end of a discretised step an unforeseen switch is the
     flow's error (refine the discretisation); just after its start it gets
     checkpoints, unless that step already had some there for it (descent p17)."""
-    from casplan.encode.expansion import _flow_error
+    from casplan.refine.expansion import _flow_error
     seen = {}
     assert _flow_error((3, Fraction(999, 1000) - Fraction(1, 100), "crash"), seen)
     assert not _flow_error((3, Fraction(7, 1000), "crash"), seen)

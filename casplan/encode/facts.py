@@ -28,7 +28,7 @@ from .variants import landmarks, tracked_fluents
 BASE = os.path.join(os.path.dirname(__file__), "base.lp")
 VARIANTS = ("basic", "heur", "estim")
 # the predicates whose facts refinements may add after the encoding
-# (casplan/encode/expansion.py): statements of base.lp that use them stay
+# (casplan/refine/expansion.py): statements of base.lp that use them stay
 LATER_FACTS = frozenset(ConditionFacts.PREDICATES) | {"checkpoint", "checkpoint_must"}
 
 

@@ -1,4 +1,6 @@
-"""Refining the encoding where the validator rejected a candidate plan.
+"""Refining the encoding where the validator rejected a candidate plan: what
+the encoding gets (a ``Refinement``) is decided here, from the decoded answer
+(casplan/refine/answer.py) and the validator's report.
 
 The encoding checks conditions at the two ends of each step; with non-linear
 change a condition can be false in between while true at both ends. So, from
@@ -38,12 +40,20 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+from typing import TYPE_CHECKING, Literal
+
+from ..encode.conditions import Linear, requirement, with_room
+from ..encode.facts import Encoding
+from ..encode.names import rational
 from ..errors import UnsupportedError
-from ..task.expr import Compare, Not, push_negation
-from .conditions import Linear, requirement, with_room
-from .facts import Encoding
-from .names import rational
 from ..record import field, record
+from ..task.expr import Compare, Not, push_negation
+from ..validate.report import Report
+from .answer import Decoded, Step
+
+if TYPE_CHECKING:       # a type only: the module is loaded for tasks with discretised flows
+    from ..solve.approximate import Approximation
+
 
 EDGE = Fraction(1, 1000)    # fractions this close to a step's ends are its ends
 # Checkpoints for an event or process switch the candidate did not foresee: at
@@ -54,22 +64,58 @@ EDGE = Fraction(1, 1000)    # fractions this close to a step's ends are its ends
 POINTS = 4
 
 
+Kind = Literal["checkpoint", "discretise", "room", "forbid"]
+KINDS: tuple[Kind, ...] = ("checkpoint", "discretise", "room", "forbid")
+
+
 @record
 class Refinement:
-    kind: str                       # 'checkpoint', 'discretise', 'room' or 'forbid'
+    """A decision: expand at an instant (``checkpoint``: program ``text`` whose
+    ``parts`` are grounded), make the discretised flows finer (``discretise``:
+    no text), give a requirement room (``room``) or forbid the candidate's
+    happenings (``forbid``)."""
+    kind: Kind
     text: str = ""
     parts: list = field(default_factory=list)
 
 
-def refinement(encoding: Encoding, answer, report, count: int,
+class Refiner:
+    """The refinements of one planning run: what each rejected candidate gets,
+    with what earlier refinements did (the switches that got checkpoints, the
+    room each requirement got)."""
+
+    def __init__(self, encoding: Encoding, approximation: Approximation | None):
+        self.encoding, self.approximation = encoding, approximation
+        self.seen: dict = {}      # where unforeseen switches got checkpoints (refinement)
+        self.rooms: dict = {}     # requirements given room (room)
+
+    def rejected(self, decoded: Decoded, report: Report, count: int) -> Refinement:
+        """The refinement after ``report`` rejected the candidate; a finer
+        discretisation once the discretisation can be refined no more is a
+        forbidden candidate instead."""
+        step = refinement(self.encoding, decoded, report, count, self.seen)
+        if step.kind == "discretise" and not self.approximation.refine():
+            return forbid(self.encoding, decoded, count)
+        return step
+
+    def unprintable(self, report: Report, count: int) -> Refinement | None:
+        """Room for what the printed candidate broke (``report``), or None where
+        room cannot help."""
+        return room(self.encoding, report, count, self.rooms)
+
+    def forbid(self, decoded: Decoded, count: int) -> Refinement:
+        return forbid(self.encoding, decoded, count)
+
+
+def refinement(encoding: Encoding, decoded: Decoded, report: Report, count: int,
                seen: dict | None = None) -> Refinement:
-    """What to add for refinement number ``count`` after ``report`` rejected ``answer``
+    """What to add for refinement number ``count`` after ``report`` rejected ``decoded``
     (its checkpoints are numbered from ``count * POINTS``); ``seen`` (kept by the
     caller across refinements): (step, event or process) -> the fractions of the
     unforeseen switches that got checkpoints."""
     part = f"refinement_{count}"
     first = count * POINTS
-    steps = _steps(answer)
+    steps = decoded.steps
     point = _invariant(encoding, report, steps)
     if point is not None:
         step, fraction, source = point
@@ -79,7 +125,7 @@ def refinement(encoding: Encoding, answer, report, count: int,
         return Refinement("checkpoint", f"#program {part}.\n{text}\n",
                           [(part, []), ("expansion", [first, step])])
     point = _unforeseen(encoding, report, steps)
-    approximate = _approximate_steps(encoding, answer)
+    approximate = _approximate_steps(encoding, decoded)
     if point is not None and not (point[0] in approximate and _flow_error(point, seen)):
         step, fraction, term = point
         if seen is not None:
@@ -91,7 +137,7 @@ def refinement(encoding: Encoding, answer, report, count: int,
                           [(part, [])] + [("expansion", [first + k, step]) for k in range(POINTS)])
     if approximate:
         return Refinement("discretise")
-    return forbid(encoding, answer, count)
+    return forbid(encoding, decoded, count)
 
 
 # Room given to a requirement that a plan met too closely to survive printing:
@@ -102,7 +148,7 @@ ROOM_GROWTH = 100
 MAX_ROOM = Fraction(1, 100)
 
 
-def room(encoding: Encoding, report, count: int, rooms: dict) -> Refinement | None:
+def room(encoding: Encoding, report: Report, count: int, rooms: dict) -> Refinement | None:
     """Room for the required comparison that ``report`` (of the plan as
     printed) found false: the comparison is required again, ``rooms[its lin]``
     inside its bound, wherever it is required (a further ``num`` of each
@@ -129,7 +175,7 @@ def room(encoding: Encoding, report, count: int, rooms: dict) -> Refinement | No
     return Refinement("room", f"#program {part}.\n{text}", [(part, [])])
 
 
-def _requirement(encoding: Encoding, report) -> Linear | None:
+def _requirement(encoding: Encoding, report: Report) -> Linear | None:
     """The linear requirement of the encoding that ``report`` found violated."""
     cond = report.condition
     if isinstance(cond, Not):
@@ -144,30 +190,22 @@ def _requirement(encoding: Encoding, report) -> Linear | None:
     return linear if isinstance(linear, Linear) and linear in encoding.conditions.lins else None
 
 
-def forbid(encoding: Encoding, answer, count: int) -> Refinement:
+
+def forbid(encoding: Encoding, decoded: Decoded, count: int) -> Refinement:
+    """A constraint against the candidate's happenings (operators, starts and ends)."""
     part = f"refinement_{count}"
-    body = ", ".join(f"occurs({h},{t})" for h, t in answer.occurs()
-                     if h.name in ("start", "end") or str(h) in encoding.operators)
+    body = ", ".join(f"occurs({h.term},{h.step})" for h in decoded.happenings
+                     if h.term.name in ("start", "end") or str(h.term) in encoding.operators)
     return Refinement("forbid", f"#program {part}.\n:- {body}.\n", [(part, [])])
 
 
-def _steps(answer) -> list[tuple[int, Fraction, Fraction]]:
-    """(step, start time, end time) of the candidate's steps."""
-    out = []
-    for name, start in answer.values.items():
-        if name.startswith("tstart("):
-            step = int(name[7:-1])
-            out.append((step, start, answer.values[f"tend({step})"]))
-    return sorted(out)
-
-
-def _inside(steps, instant: Fraction) -> tuple[int, Fraction] | None:
+def _inside(steps: tuple[Step, ...], instant: Fraction) -> tuple[int, Fraction] | None:
     """The step with ``instant`` strictly inside it, and the fraction there."""
-    for step, start, end in steps:
-        if start < instant < end:
-            fraction = ((instant - start) / (end - start)).limit_denominator(10**6)
+    for step in steps:
+        if step.start < instant < step.end:
+            fraction = ((instant - step.start) / (step.end - step.start)).limit_denominator(10**6)
             if 0 < fraction < 1:
-                return step, fraction
+                return step.index, fraction
     return None
 
 
@@ -185,7 +223,7 @@ def _flow_error(point, seen: dict | None) -> bool:
                                 any(f < NEAR for f in seen.get((step, term), ())))
 
 
-def _invariant(encoding: Encoding, report, steps):
+def _invariant(encoding: Encoding, report: Report, steps: tuple[Step, ...]):
     """(step, fraction, source term) of an invariant that fails inside a step."""
     if report.category != "invariant" or report.instant is None or report.condition is None:
         return None
@@ -196,7 +234,7 @@ def _invariant(encoding: Encoding, report, steps):
     return (*found, source)
 
 
-def _unforeseen(encoding: Encoding, report, steps):
+def _unforeseen(encoding: Encoding, report: Report, steps: tuple[Step, ...]):
     """(step, fraction, term) of the first event or process switch in the
     validator's trace that happened inside a step of the candidate."""
     names = encoding.conditions.names
@@ -209,10 +247,8 @@ def _unforeseen(encoding: Encoding, report, steps):
     return None
 
 
-def _approximate_steps(encoding: Encoding, answer) -> set[int]:
+def _approximate_steps(encoding: Encoding, decoded: Decoded) -> set[int]:
     """Steps in which the candidate used a discretised flow (not one that is
     polynomial, nor one integrated exactly)."""
     contexts = encoding.flows.contexts
-    return {a.arguments[1].number for a in answer.atoms
-            if a.name == "inflow" and contexts[a.arguments[0].number].discretised}
-
+    return {i.step for i in decoded.inflows if contexts[i.context].discretised}
