@@ -6,17 +6,12 @@ traceback; each sub-command decides its other exit statuses.
 """
 from __future__ import annotations
 
-import gc
 import time
 
 STARTED = time.perf_counter()       # the time limit counts from here (limits.began)
 
-# the cyclic garbage collector, run every 700 allocations by default, took
-# about 2 ms of a small plan's 80 (measured with callgrind); casplan's data are
-# trees, so it runs a hundred times less often, from the imports below on
-gc.set_threshold(70_000, 10, 10)
-
 import argparse  # noqa: E402
+import gc  # noqa: E402
 import importlib  # noqa: E402
 import os  # noqa: E402
 import sys  # noqa: E402
@@ -26,13 +21,6 @@ from .errors import CasplanError  # noqa: E402
 from .limits import LimitReached  # noqa: E402
 
 COMMANDS = ("plan", "validate", "check", "encode", "plot", "bench")
-
-# argparse translates its own words ("usage:", "options", "error:") with
-# gettext, which looks for message catalogues on disk at each of the ~30 calls
-# made while a parser is built: 1 ms of every run with LANG=C.UTF-8, measured.
-# casplan's messages are English only, and so are argparse's here.
-argparse._ = lambda message: message
-argparse.ngettext = lambda singular, plural, n: singular if n == 1 else plural
 
 
 class _HelpFormatter(argparse.HelpFormatter):
@@ -105,19 +93,31 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def entry() -> None:
-    """The ``casplan`` command: ``main``, then the process ends without the
-    interpreter's teardown, which (freeing clingo's grounder and solver and
-    every module) took 8 of the 80 ms a small plan takes, measured. Files are
-    closed by then; only the standard streams need flushing. Ctrl-C ends the
-    process at once, whatever it is doing (``limits.watch``); ``bench`` keeps
-    Python's KeyboardInterrupt instead: it must stop its runs first."""
+    """The ``casplan`` command: ``main`` in a process of its own, which it may
+    set up for speed, as no one else runs in it (see ``_own_process``). Ctrl-C
+    ends the process at once, whatever it is doing (``limits.watch``); ``bench``
+    keeps Python's KeyboardInterrupt instead: it must stop its runs first."""
     if sys.argv[1:2] != ["bench"]:
         limits.began = STARTED
         limits.watch()
+    _own_process()
     status = main()
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
         except (BrokenPipeError, ValueError):     # the reader has gone
             status = status or 1
+    # no interpreter teardown (freeing clingo's grounder and solver and every
+    # module: 10 % of a small plan's time); files are closed, streams flushed
     os._exit(status)
+
+
+def _own_process() -> None:
+    """What only the ``casplan`` process itself does, never an importer of this module."""
+    # casplan's data are trees: the cyclic collector, every 700 allocations by
+    # default, costs 2 % of a small plan; a hundred times less often
+    gc.set_threshold(70_000, 10, 10)
+    # argparse's gettext looks for catalogues on disk at each of its ~30 calls
+    # (1 % of a run); casplan's messages, and so argparse's, are English only
+    argparse._ = lambda message: message
+    argparse.ngettext = lambda singular, plural, n: singular if n == 1 else plural

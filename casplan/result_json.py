@@ -11,7 +11,10 @@ from __future__ import annotations
 from fractions import Fraction
 from pathlib import Path
 
+from . import __version__
 from .plan import decimal
+from .semantics import semantics as semantics_named
+from .validate import read_plan
 
 SCHEMA_VERSION = 1
 SCHEMA_FILE = Path(__file__).with_name("plan-result.schema.json")
@@ -42,9 +45,6 @@ def plan_result(result, task, text: str | None, files: dict[str, str], semantics
     """The JSON object of ``result`` (a planner Result for ``task``), whose plan was
     printed as ``text``; ``files`` are the files read, by role; ``improvements``
     the better plans --optimise found on the way."""
-    from . import __version__
-    from .semantics import semantics as semantics_named
-    from .validate import read_plan
     plan = makespan = metric = None
     if text is not None:
         written = read_plan(text, task, semantics=semantics_named(semantics))

@@ -35,7 +35,10 @@ from unified_planning.plans import ActionInstance, PlanKind, TimeTriggeredPlan
 
 from .errors import CasplanError
 from .plan import Plan, PlanStep
-from .planner import PlannerOptions
+from .planner import PlannerOptions, plan as find_plan
+from .record import replace
+from .task import load_task
+from .validate import validate
 
 NAME = "casplan"
 
@@ -97,12 +100,10 @@ class CasplanEngine(up.engines.Engine, OneshotPlannerMixin, PlanValidatorMixin):
         return False                                   # plans are not optimised
 
     def _solve(self, problem, heuristic=None, timeout=None, output_stream=None):
-        from .planner import plan
-        from .record import replace
         options = self.options if timeout is None else replace(self.options, time_limit=timeout)
         try:
             with _task(problem) as (task, names):
-                result = plan(task, options)
+                result = find_plan(task, options)
         except CasplanError as error:
             return PlanGenerationResult(PlanGenerationResultStatus.UNSUPPORTED_PROBLEM, None,
                                         NAME, log_messages=[_log(LogLevel.ERROR, str(error))])
@@ -116,7 +117,6 @@ class CasplanEngine(up.engines.Engine, OneshotPlannerMixin, PlanValidatorMixin):
                                     metrics={"horizon": str(result.steps), "flows": result.flows})
 
     def _validate(self, problem, plan) -> ValidationResult:
-        from .validate import validate
         try:
             with _task(problem) as (task, names):
                 report = validate(task, from_up(plan, names), self.options.tolerance)
@@ -154,7 +154,6 @@ class _Names:
 def _task(problem):
     """casplan's ground task of a unified-planning problem, via PDDL text, with the
     names between the two; a CasplanError inside names its place in that text."""
-    from .task import load_task
     writer = PDDLWriter(problem)
     with tempfile.TemporaryDirectory(prefix="casplan-up-") as folder:
         domain, problem_file = os.path.join(folder, "domain.pddl"), os.path.join(folder, "problem.pddl")

@@ -71,57 +71,21 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
+    # imported here, not at the top: ``casplan --help`` imports every command's module
     from .. import limits
-    from ..planner import DEFAULT_VARIANT, PlannerOptions, plan
+    from ..planner import plan
     from ..task import load_task
     limits.start(args.time_limit, args.memory_limit)
-    if args.planfile is not None:
-        if args.output is not None:
-            raise CasplanError("the plan file is given twice (PLANFILE and -o): give one")
-        args.output = args.planfile
-    for path in (args.output, args.plot):
-        if path:
-            check_output(path, (args.domain, args.problem))
-    if args.plot:
-        from ..plot.figure import check_format
-        check_format(args.plot)
+    _check_outputs(args)
     started = time.perf_counter()
     task = load_task(args.domain, args.problem)
     loaded = time.perf_counter() - started
     left = limits.remaining()
     if left == 0:
         raise limits.LimitReached("time limit reached")
-    options = PlannerOptions(variant=args.encoding or DEFAULT_VARIANT, solver=args.solver,
-                             steps=args.steps, max_steps=args.max_steps, step=args.step,
-                             time_limit=left, tolerance=args.tolerance,
-                             symmetry=not args.no_symmetry, statistics=args.stats or args.json,
-                             optimise=args.optimise, threads=args.threads,
-                             semantics=args.semantics)
-
-    def progress(p) -> None:
-        if args.quiet:
-            return
-        print(f"casplan: {p.steps} steps: ground {p.ground_time:.3f} s, solve "
-              f"{p.solve_time:.3f} s: {p.outcome}", file=sys.stderr)
-        if args.stats:
-            print("casplan:   " + ", ".join(f"{k} {v}" for k, v in p.stats.items()), file=sys.stderr)
-
-    improvements = []
-
-    def improved(found) -> None:
-        """Anytime output: each better plan on stderr, and in the -o file at once."""
-        happenings = sum(1 if s.duration is None else 2 for s in found.plan.steps)
-        elapsed = time.perf_counter() - started
-        improvements.append({"time": elapsed, "metric": float(found.metric), "happenings": happenings})
-        if not args.quiet:
-            print(f"casplan: plan with metric {format_number(found.metric)} ({found.objective}), "
-                  f"{happenings} happenings, after {elapsed:.2f} s", file=sys.stderr)
-        if args.output:
-            failure = _write(args.output, found.text)
-            if failure:
-                raise failure
-
-    result = plan(task, options, progress, improved if args.optimise else None)
+    improvements: list[dict] = []
+    result = plan(task, _options(args, left), _progress(args),
+                  _improved(args, started, improvements) if args.optimise else None)
     text = result.text
     if text is not None and result.metric is not None and not args.quiet:
         print(f"casplan: metric {format_number(result.metric)} ({result.objective})"
@@ -134,6 +98,71 @@ def run(args) -> int:
             print("casplan: " + line, file=sys.stderr)
     failure = _write(args.output, text) if args.output and text is not None \
         and not args.optimise else None
+    _print_result(args, task, result, times, improvements)
+    if failure:
+        raise failure
+    if args.plot and text is not None:
+        _draw(args, task, text)
+    return 0 if text is not None else 1
+
+
+def _check_outputs(args) -> None:
+    """The plan file (PLANFILE or -o) and the plot's file, checked before planning."""
+    if args.planfile is not None:
+        if args.output is not None:
+            raise CasplanError("the plan file is given twice (PLANFILE and -o): give one")
+        args.output = args.planfile
+    for path in (args.output, args.plot):
+        if path:
+            check_output(path, (args.domain, args.problem))
+    if args.plot:
+        from ..plot.figure import check_format
+        check_format(args.plot)
+
+
+def _options(args, left: float | None):
+    """The planner's options from the command line, with the time ``left``."""
+    from ..planner import DEFAULT_VARIANT, PlannerOptions
+    return PlannerOptions(variant=args.encoding or DEFAULT_VARIANT, solver=args.solver,
+                          steps=args.steps, max_steps=args.max_steps, step=args.step,
+                          time_limit=left, tolerance=args.tolerance,
+                          symmetry=not args.no_symmetry, statistics=args.stats or args.json,
+                          optimise=args.optimise, threads=args.threads,
+                          semantics=args.semantics)
+
+
+def _progress(args):
+    """The planner's progress callback: a line per solve call on stderr."""
+    def progress(p) -> None:
+        if args.quiet:
+            return
+        print(f"casplan: {p.steps} steps: ground {p.ground_time:.3f} s, solve "
+              f"{p.solve_time:.3f} s: {p.outcome}", file=sys.stderr)
+        if args.stats:
+            print("casplan:   " + ", ".join(f"{k} {v}" for k, v in p.stats.items()), file=sys.stderr)
+    return progress
+
+
+def _improved(args, started: float, improvements: list[dict]):
+    """Anytime output of --optimise: each better plan on stderr, and in the -o
+    file at once; ``improvements`` collects them for --json."""
+    def improved(found) -> None:
+        happenings = sum(1 if s.duration is None else 2 for s in found.plan.steps)
+        elapsed = time.perf_counter() - started
+        improvements.append({"time": elapsed, "metric": float(found.metric), "happenings": happenings})
+        if not args.quiet:
+            print(f"casplan: plan with metric {format_number(found.metric)} ({found.objective}), "
+                  f"{happenings} happenings, after {elapsed:.2f} s", file=sys.stderr)
+        if args.output:
+            failure = _write(args.output, found.text)
+            if failure:
+                raise failure
+    return improved
+
+
+def _print_result(args, task, result, times: dict, improvements: list[dict]) -> None:
+    """The plan on stdout (or the result as JSON), or why there is none on stderr."""
+    text = result.text
     if args.json:
         import json
         from ..result_json import plan_result
@@ -151,15 +180,15 @@ def run(args) -> int:
         print(f"casplan: no plan, so nothing was written to {args.output}"
               + (" (it keeps what it held before)" if os.path.exists(args.output) else ""),
               file=sys.stderr)
-    if failure:
-        raise failure
-    if args.plot and text is not None:
-        from ..semantics import semantics
-        from ..validate import read_plan
-        from .plot import draw
-        draw(task, read_plan(text, task, semantics=semantics(args.semantics)), args.tolerance,
-             args.plot)
-    return 0 if text is not None else 1
+
+
+def _draw(args, task, text: str) -> None:
+    """The plan as printed, drawn to the --plot file."""
+    from ..semantics import semantics
+    from ..validate import read_plan
+    from .plot import draw
+    draw(task, read_plan(text, task, semantics=semantics(args.semantics)), args.tolerance,
+         args.plot)
 
 
 def _write(path: str, text: str):
