@@ -83,3 +83,19 @@ def test_exactly_integrated_contexts_are_not_discretised():
     slow = Op("/", (num(40), k))                   # k constant: 40/k times the duration
     assert not context(slow, {}).discretised
     assert context(Op("/", (num(40), x)), {x: Op("/", (num(40), x))}).discretised
+
+
+def test_an_answer_decodes_into_steps_happenings_and_copies():
+    """The decoded answer of a real solve: consecutive steps from time 0, each
+    durative action's copy starting where its start happens, and the timed
+    plan read off it."""
+    encoding = encode(generator_task(fuel=960, tanks=("tank1", "tank2")))
+    solver = IncrementalSolver(encoding)
+    status, answer = first_answer(solver, 2)
+    decoded = decode(answer)
+    assert [s.index for s in decoded.steps] == [0, 1, 2] and decoded.steps[0].start == 0
+    assert all(a.end == b.start for a, b in zip(decoded.steps, decoded.steps[1:]))
+    starts = {(str(h.term.arguments[0]), h.step) for h in decoded.happenings if h.term.name == "start"}
+    assert {(str(c.term), c.start) for c in decoded.copies} == starts
+    plan = timed_plan(encoding, decoded)
+    assert sorted(s.name for s in plan) == ["generate gen", "refuel gen tank1", "refuel gen tank2"]
