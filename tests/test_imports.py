@@ -114,7 +114,7 @@ def test_the_graph_sees_function_level_and_relative_imports():
     graph = import_graph()
     assert "casplan.planner" in graph["casplan"]                  # inside a function
     assert "casplan.solve.polynomial" in graph["casplan.solve.system"]   # from . import x
-    assert "casplan.task" in graph["casplan.pddl.ast"]            # the package runs first
+    assert "casplan.refine" in graph["casplan.planner"]          # the package runs first
     assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c", "a"]]
 
 

@@ -39,15 +39,14 @@ changes nothing for it.
 from __future__ import annotations
 
 from fractions import Fraction
-
 from typing import TYPE_CHECKING, Literal
 
 from ..encode.conditions import Linear, requirement, with_room
 from ..encode.facts import Encoding
 from ..encode.names import rational
 from ..errors import UnsupportedError
+from ..expr import Compare, Not, push_negation
 from ..record import field, record
-from ..task.expr import Compare, Not, push_negation
 from ..validate.report import Report
 from .answer import Decoded, Step
 
