@@ -9,8 +9,9 @@ the fluents there, the condition as a constraint on them); where the plan
 relied on discretised flows, their sub-steps are made finer; otherwise the
 candidate is forbidden; and the horizon is solved again (casplan/refine/: each
 answer is decoded there, and the refinement decided). No plan at a horizon
-means the next one is tried. The semantics (casplan/semantics.py) is the encoding's and the validator's alike: under
-``exact`` the last step of a plan may be a wait, whose end is the plan's end.
+means the next one is tried. The semantics (casplan/semantics.py) is the
+encoding's and the validator's alike: under ``exact`` the last step of a plan
+may be a wait, whose end is the plan's end.
 
 A plan is returned only with a text that is valid as it reads: times printed
 in decimal are rounded, and a plan that met a condition exactly (a tank filled
@@ -92,7 +93,7 @@ class Result:
     message: str = ""
     progress: list[Progress] = field(default_factory=list)
     times: dict = field(default_factory=dict)
-    report: object = None
+    report: Report | None = None     # the validator's, on the plan
     refinements: dict = field(default_factory=dict)   # kind -> how many
     flows: str = "exact"             # how the plan's flows were computed
     parts: dict = field(default_factory=dict)         # kind of contribution -> which
@@ -228,7 +229,7 @@ class _Search:
         self.refiner = Refiner(self.encoding, self.solver.approximation)
         self.refinements = dict.fromkeys(KINDS, 0)   # kind -> how many were made
         self.unprintable = None   # (steps, why) of the last plan that broke once printed
-        self.within_slack = None  # (Result, why): the horizon's first plan valid only within VAL's slack
+        self.within_slack = None  # (Result, why): the horizon's plan valid only in VAL's slack
         self.abandoned: list[int] = []   # horizons given up after MAX_EXPANSIONS refinements
         self.approximate = False         # a plan relied on discretised flows
 
