@@ -80,3 +80,13 @@ def test_json_without_a_plan_follows_the_schema():
 def test_decimals_are_exact_or_rounded_to_twelve_digits():
     assert [decimal(Fraction(x)) for x in ("0", "5/2", "-1/8", "1000")] == ["0", "2.5", "-0.125", "1000"]
     assert decimal(Fraction(1, 3)) == "0.333333333333"
+
+
+def test_importing_the_command_line_changes_nothing_for_its_importer():
+    """The collector's threshold and argparse's translations are set by the
+    ``casplan`` process's entry point only, not by ``import casplan.cli``."""
+    done = subprocess.run([sys.executable, "-c", "import argparse, gc; before = "
+                           "(gc.get_threshold(), argparse._); import casplan.cli; "
+                           "print(before == (gc.get_threshold(), argparse._))"],
+                          capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "True"

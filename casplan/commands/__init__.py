@@ -1,6 +1,9 @@
 """What the sub-commands share: argument types that refuse meaningless numbers
 while argparse reads them (a usage message and exit status 2, before any file
-is read), and the check of an output path before the work whose result it keeps."""
+is read), and the check of an output path before the work whose result it keeps.
+
+Each command imports the stages it runs inside its ``run``, not at the top of
+its module: ``casplan --help`` imports every command's module."""
 from __future__ import annotations
 
 import argparse
