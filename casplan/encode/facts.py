@@ -134,14 +134,38 @@ class _FactWriter:
         self.sources: dict[str, tuple] = {}   # term -> rates, of durative actions and processes
         self.overlapping: set[str] = set()      # durative actions whose copies may overlap
         self.pieces: dict[str, tuple[str, ...]] = {}   # process or event term -> its parts' terms
+        self.happenings: dict[str, tuple] = {}      # term -> (reads, effect) for interference
+        self.mentions: dict[str, tuple[str, ...]] = {}   # term -> the objects it names
         # for messages: the term of what is being encoded, and where each is defined
         self.current: str | None = None
         self.locations: dict[str, str] = {}
 
     def run(self) -> Encoding:
-        task = self.task
-        out = self.lines
-        fluent = self.conds.fluent
+        """Write the task section by section, in the order base.lp documents them."""
+        self.initial_state()
+        self.instantaneous_actions()
+        self.durative_actions()
+        self.processes()
+        flows = self.continuous_change()
+        self.events()
+        self.timed_literals()
+        self.invariants_and_goal()
+        self.interference()
+        if self.options.symmetry:
+            self.symmetry()
+        if self.options.variant == "heur":
+            self.landmarks()
+        facts = "\n".join(self.lines) + "\n% conditions and linear constraints\n" + \
+            "\n".join(self.conds.take_new()) + "\n"
+        base, left_out = specialised(base_program(), defined_names(facts) | LATER_FACTS)
+        return Encoding(self.task, self.options, facts, self.operators, self.conds, flows,
+                        pieces=self.pieces, base=base, left_out=left_out)
+
+    # --------------------------------------------------------------- sections
+
+    def initial_state(self) -> None:
+        """The initial state, the fluents and the options base.lp reads as facts."""
+        task, out, fluent = self.task, self.lines, self.conds.fluent
         out.append("% Boolean fluents true in the initial state")
         out.extend(f"init({self.conds.atom(a)})." for a in sorted(task.init_true, key=str))
         out.append("% numeric fluents and their initial values")
@@ -160,23 +184,24 @@ class _FactWriter:
             out.append("idle_tail.")
         if self.options.end_by_waiting:
             out.append("end_by_waiting.")
-        happenings: dict[str, tuple] = {}      # term -> (reads, effect) for interference
-        mentions: dict[str, tuple[str, ...]] = {}
 
-        out.append("% instantaneous actions")
-        for a in task.actions:
+    def instantaneous_actions(self) -> None:
+        self.lines.append("% instantaneous actions")
+        for a in self.task.actions:
             term = self.encoding(a)
             if not self.require("pre", term, a.precondition):
                 continue
-            out.append(f"action({term}).")
+            self.lines.append(f"action({term}).")
             self.effect(term, a.effect)
             self.operators[term] = a
-            happenings[term] = (a.precondition, a.effect)
-            mentions[term] = a.args
+            self.happenings[term] = (a.precondition, a.effect)
+            self.mentions[term] = a.args
 
+    def durative_actions(self) -> None:
+        out = self.lines
         out.append("% durative actions (overlaps: copies may run at once)")
-        overlaps = {id(d) for d in overlapping(task)}
-        for d in task.durative_actions:
+        overlaps = {id(d) for d in overlapping(self.task)}
+        for d in self.task.durative_actions:
             term = self.encoding(d)
             start, end = f"start({term})", f"end({term})"
             if not (self.require("pre", start, d.at_start) and self.require("pre", end, d.at_end)):
@@ -192,74 +217,83 @@ class _FactWriter:
             self.effect(end, d.end_effect)
             self.sources[term] = d.rates
             self.operators[term] = d
-            happenings[start] = (d.at_start, d.start_effect, *[dc.value for dc in d.duration])
-            happenings[end] = (d.at_end, d.end_effect)
-            mentions[start] = d.args
+            self.happenings[start] = (d.at_start, d.start_effect, *[dc.value for dc in d.duration])
+            self.happenings[end] = (d.at_end, d.end_effect)
+            self.mentions[start] = d.args
 
-        out.append("% processes")
-        for p in task.processes:
+    def processes(self) -> None:
+        self.lines.append("% processes")
+        for p in self.task.processes:
             for term, literals in self.parts(p):
                 if self.conds.must(term, literals):
-                    out.append(f"process({term}).")
+                    self.lines.append(f"process({term}).")
                     self.sources[term] = p.rates
                     self.locations[term] = self.locations[self.current]
         self.current = None
 
+    def continuous_change(self) -> FlowModel:
+        """The contributions of the durative actions and processes to the fluents."""
+        out, fluent = self.lines, self.conds.fluent
         out.append("% continuous change: contributions of sources to fluents")
         overlapping_terms = frozenset(self.overlapping)
-        flows = encode_flows(self.sources, task.fluent_class, self.tracked, fluent, overlapping_terms)
+        flows = encode_flows(self.sources, self.task.fluent_class, self.tracked, fluent,
+                             overlapping_terms)
         out.extend(flows.lines)
         out.extend(f"rate_scale({fluent(f)},{scale})."
                    for f, scale in constant_rate_scales(flows, overlapping_terms).items())
         if flows.nonlinear:
             out.append("eager.")
+        return flows
 
+    def events(self) -> None:
+        out = self.lines
         out.append("% events (refires: one that would fire again at the same instant)")
-        refires = {id(e) for e in refiring(task, self.options.slack)}
-        for e in task.events:
+        refires = {id(e) for e in refiring(self.task, self.options.slack)}
+        for e in self.task.events:
             for term, literals in self.parts(e):
                 if self.conds.must(term, literals):
                     out.append(f"event({term}).")
                     if id(e) in refires:
                         out.append(f"refires({term}).")
                     self.effect(term, e.effect)
-                    happenings[term] = (e.precondition, e.effect)
-
+                    self.happenings[term] = (e.precondition, e.effect)
         self.current = None
-        out.append("% timed initial literals")
-        for k, til in enumerate(sorted(task.timed_literals, key=lambda t: t.time)):
-            term = f"til({k})"
-            out.append(f"til({k},{rational(til.time)}).")
-            self.effect(term, til.effect)
-            happenings[term] = (None, til.effect)
 
-        out.append("% invariants and goal")
+    def timed_literals(self) -> None:
+        self.lines.append("% timed initial literals")
+        for k, til in enumerate(sorted(self.task.timed_literals, key=lambda t: t.time)):
+            term = f"til({k})"
+            self.lines.append(f"til({k},{rational(til.time)}).")
+            self.effect(term, til.effect)
+            self.happenings[term] = (None, til.effect)
+
+    def invariants_and_goal(self) -> None:
+        task = self.task
+        self.lines.append("% invariants and goal")
         self.locations["goal"] = task.problem_file
         for inv in task.invariants:
-            self.locations[inv.name] = self.task.positions.get(inv.name.split()[0])
+            self.locations[inv.name] = task.positions.get(inv.name.split()[0])
         for pred, name, cond in [("invariant", inv.name, inv.condition) for inv in task.invariants] \
                 + [("goal", "goal", task.goal)]:
             self.current = name
             ident = self.conds.condition(cond)
             if ident is not None:
-                out.append(f"{pred}({ident}).")
+                self.lines.append(f"{pred}({ident}).")
         self.current = None
 
-        out.append("% happenings that interfere")
-        watched = frozenset(f.name for x in (*task.processes, *task.events)
+    def interference(self) -> None:
+        """Pairs of happenings that interfere, given the fluents that the
+        conditions of processes and events compare."""
+        self.lines.append("% happenings that interfere")
+        watched = frozenset(f.name for x in (*self.task.processes, *self.task.events)
                             for c in comparisons_of(x.precondition)
                             for f in fluents_of(c.left) | fluents_of(c.right))
-        out.extend(interference_facts(happenings, watched))
-        ordered = self.options.symmetry and self.symmetry(mentions)
-        if self.options.variant == "heur":
-            out.append("% happenings every plan needs, applicable initially")
-            out.extend(f"landmark({'start(' + t + ')' if isinstance(op, DurativeAction) else t})."
-                       for op in landmarks(task) for t in [self.names.ground(op.name)])
-        facts = "\n".join(self.lines) + "\n% conditions and linear constraints\n" + \
-            "\n".join(self.conds.take_new()) + "\n"
-        base, left_out = specialised(base_program(), defined_names(facts) | LATER_FACTS)
-        return Encoding(task, self.options, facts, self.operators, self.conds, flows,
-                        pieces=self.pieces, base=base, left_out=left_out)
+        self.lines.extend(interference_facts(self.happenings, watched))
+
+    def landmarks(self) -> None:
+        self.lines.append("% happenings every plan needs, applicable initially")
+        self.lines.extend(f"landmark({'start(' + t + ')' if isinstance(op, DurativeAction) else t})."
+                          for op in landmarks(self.task) for t in [self.names.ground(op.name)])
 
     def encoding(self, op) -> str:
         """The term of ``op``, which is being encoded now (for messages)."""
@@ -342,17 +376,16 @@ class _FactWriter:
             const = Fraction(0)
         return {f: c for f, c in coeffs.items() if c != 0}, const
 
-    def symmetry(self, mentions: dict[str, tuple[str, ...]]) -> bool:
-        """Facts ordering interchangeable objects; whether there are any."""
+    def symmetry(self) -> None:
+        """Facts ordering interchangeable objects, if there are any."""
         chains = interchangeable(self.task)
         if not chains:
-            return False
+            return
         out = self.lines
         out.append("% interchangeable objects, in the order of their first use")
         members = {o for chain in chains for o in chain}
         for chain in chains:
             out.extend(f"precedes({self.names.ident(a)},{self.names.ident(b)})."
                        for a, b in zip(chain, chain[1:]))
-        for term, args in mentions.items():
+        for term, args in self.mentions.items():
             out.extend(f"mentions({term},{self.names.ident(o)})." for o in sorted(set(args) & members))
-        return True
