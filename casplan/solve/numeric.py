@@ -1,16 +1,15 @@
 """Numerical solution of a residual that contains discretised flows.
 
 Those constraints approximate the dynamics anyway (the validator has the last
-word on the plan), so an exact solution is not needed, while Z3's nlsat, whose
-cost grows steeply with the number of variables in non-linear constraints,
-often cannot decide a few chained discretised steps within seconds. Here the
-variables that the residual's kept equalities define (sub-step states,
-auxiliary quotients, sines and exponentials, contributions) are computed
-forward from the others ("shooting"), which are mostly the end times of the
-steps, and a damped Gauss-Newton method (Levenberg-Marquardt, with a
-finite-difference Jacobian) moves those free variables until every equality
-holds to within 1e-9 (far below the validator's slack of 1e-4) and every
-inequality holds. Inequalities are aimed at with a margin relative to their
+word on the plan), so an exact solution is not needed, while the cost of Z3's
+nlsat grows steeply with the number of variables in non-linear constraints,
+and chained discretised steps have many. Here the variables that the
+residual's kept equalities define (sub-step states, auxiliary quotients,
+sines and exponentials, contributions) are computed forward from the others
+("shooting"), which are mostly the end times of the steps, and a damped
+Gauss-Newton method (Levenberg-Marquardt, with a finite-difference Jacobian)
+moves those free variables until every equality holds to within 1e-9 (far
+below the validator's slack of 1e-4) and every inequality holds. Inequalities are aimed at with a margin relative to their
 bound: one-sided residuals that are just met have no gradient, so the method
 stalls between them; and a discretised flow that ends on a bound has no room
 left for its error (the caller passes a larger margin then). The margin never
@@ -18,8 +17,8 @@ takes more than a quarter of the room between the bounds on one expression
 (``_margins``). A pair of opposite inequalities counts as an equality. It
 starts from a solution of the linear constraints, and when it fails from
 there, tries again with its iterates kept inside the linear inequalities over
-the free variables that hold there (``_fenced``). When it fails, nothing is proven: the caller only
-skips the assignment for the current search.
+the free variables that hold there (``_fenced``). When it fails, nothing is
+proven: the caller only skips the assignment for the current search.
 """
 from __future__ import annotations
 
@@ -45,49 +44,68 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
     order = _forward(constraints)
     if order is None:
         return None
-    defined = {x for x, _ in order}
-    rest = _equalities([(p, op) for p, op, _, x in constraints if x not in defined])
-    free = sorted(set().union(*(P.variables(p) for p, _ in rest), *(P.variables(p) for _, p in order))
-                  - defined)
-    index = {x: i for i, x in enumerate(free + [x for x, _ in order])}
-    ops = [op for _, op in rest]
-    margins = _margins(rest, margin)
-    no_margins = [0.0] * len(rest)
-    evaluate = _compile_residuals([(index[x], _definition(x, p, index)) for x, p in order],
-                                  [(_expression(p, index), op) for p, op in rest])
+    shooting = _Shooting(constraints, order, margin)
+    x0 = [float(start.get(v, 0)) for v in shooting.free]
+    r0 = shooting.residuals(x0)
+    if r0 is None:
+        return None
+    # free first, then fenced: fenced iterates stall more often, but free ones
+    # can leave for a basin they never leave (a turn of negative duration)
+    x = shooting.descend(x0, r0)
+    if x is None:
+        project = _fenced(shooting.rest, shooting.free, x0)
+        x = shooting.descend(x0, r0, project) if project else None
+    return None if x is None else shooting.values(x)
 
-    def residuals(point: list[float], aim: bool = True) -> list[float] | None:
+
+class _Shooting:
+    """The residual as one compiled function of the free variables: the
+    defined ones (``order``) are computed forward from them, and the other
+    constraints (``rest``) give the residuals."""
+
+    def __init__(self, constraints, order: list[tuple[str, Poly]], margin: float):
+        self.order = order
+        defined = {x for x, _ in order}
+        self.rest = _equalities([(p, op) for p, op, _, x in constraints if x not in defined])
+        self.free = sorted(set().union(*(P.variables(p) for p, _ in self.rest),
+                                       *(P.variables(p) for _, p in order)) - defined)
+        index = {x: i for i, x in enumerate(self.free + [x for x, _ in order])}
+        self.ops = [op for _, op in self.rest]
+        self.margins = _margins(self.rest, margin)
+        self.no_margins = [0.0] * len(self.rest)
+        self.evaluate = _compile_residuals([(index[x], _definition(x, p, index)) for x, p in order],
+                                           [(_expression(p, index), op) for p, op in self.rest])
+
+    def residuals(self, point: list[float], aim: bool = True) -> list[float] | None:
+        """The residuals at ``point`` (None where they are not finite), aimed
+        at the margins inside the inequalities unless ``aim`` is False."""
         try:
-            out = evaluate(point + [0.0] * len(order), margins if aim else no_margins)
+            out = self.evaluate(point + [0.0] * len(self.order),
+                                self.margins if aim else self.no_margins)
         except (ZeroDivisionError, OverflowError, ValueError):
             return None
         return out if all(map(math.isfinite, out)) else None
 
-    def accepted(point: list[float]) -> bool:
+    def accepted(self, point: list[float]) -> bool:
         """Equalities within the tolerance, inequalities with no violation at
         all: a bound missed by 1e-10 at the bottom of a fuel curve is a root
         that the validator finds, at the same checkpoint after every expansion."""
-        final = residuals(point, aim=False)
+        final = self.residuals(point, aim=False)
         return final is not None and not any(abs(v) > TOLERANCE if op == EQ else v != 0.0
-                                             for v, op in zip(final, ops))
+                                             for v, op in zip(final, self.ops))
 
-    def descend(x: list[float], r: list[float], project=None) -> list[float] | None:
-        """Levenberg-Marquardt from ``x``, every iterate moved by ``project``
-        (if given) into the fences."""
+    def descend(self, x: list[float], r: list[float], project=None) -> list[float] | None:
+        """Levenberg-Marquardt from ``x`` (residuals ``r``), every iterate moved
+        by ``project`` (if given) into the fences. It aims at the margins: a
+        point just on a bound (a fuel level of exactly 0 where its curve has its
+        minimum) tips over in the validator's floats."""
         damping = 1e-3
-        # on to the margins: a point just on a bound (a fuel level of exactly 0
-        # where its curve has its minimum) tips over in the validator's floats
         for _ in range(ITERATIONS):
             if max(map(abs, r), default=0.0) <= TOLERANCE:
                 break
-            jacobian = []
-            for j in range(len(x)):
-                h = 1e-7 * max(1.0, abs(x[j]))
-                moved = x[:j] + [x[j] + h] + x[j + 1:]
-                rj = residuals(moved)
-                if rj is None:
-                    return None
-                jacobian.append([(a - b) / h for a, b in zip(rj, r)])
+            jacobian = self._jacobian(x, r)
+            if jacobian is None:
+                return None
             cost = sum(map(mul, r, r))
             normal, gradient = _normal_equations(jacobian, r)
             if not any(gradient):
@@ -97,7 +115,7 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
                 trial = [a + b for a, b in zip(x, step)]
                 if project is not None:
                     trial = project(trial)
-                rt = residuals(trial)
+                rt = self.residuals(trial)
                 if rt is not None and sum(map(mul, rt, rt)) < cost:
                     x, r = trial, rt
                     damping = max(damping / 4, 1e-12)
@@ -105,27 +123,27 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
                 damping *= 8
             else:
                 break
-        return x if accepted(x) else None
+        return x if self.accepted(x) else None
 
-    x0 = [float(start.get(v, 0)) for v in free]
-    r0 = residuals(x0)
-    if r0 is None:
-        return None
-    # free first, then fenced: fenced iterates stall more often (car-nonlinear
-    # p01: 81 s against 5 s), but free ones can leave for a basin that is
-    # never left (hasp p08: a turn of negative duration)
-    x = descend(x0, r0)
-    if x is None:
-        project = _fenced(rest, free, x0)
-        x = descend(x0, r0, project) if project else None
-    if x is None:
-        return None
-    env = x + [0.0] * len(order)
-    evaluate(env, no_margins)             # fills in the defined variables
-    names = free + [x for x, _ in order]
-    if not all(map(math.isfinite, env)):
-        return None
-    return {name: Fraction(value) for name, value in zip(names, env)}
+    def _jacobian(self, x: list[float], r: list[float]) -> list[list[float]] | None:
+        """Finite differences at ``x``, by columns; None where a residual is not finite."""
+        jacobian = []
+        for j in range(len(x)):
+            h = 1e-7 * max(1.0, abs(x[j]))
+            rj = self.residuals(x[:j] + [x[j] + h] + x[j + 1:])
+            if rj is None:
+                return None
+            jacobian.append([(a - b) / h for a, b in zip(rj, r)])
+        return jacobian
+
+    def values(self, x: list[float]) -> dict[str, Fraction] | None:
+        """Every variable's value at the free variables' ``x``, or None if one is not finite."""
+        env = x + [0.0] * len(self.order)
+        self.evaluate(env, self.no_margins)             # fills in the defined variables
+        if not all(map(math.isfinite, env)):
+            return None
+        names = self.free + [x for x, _ in self.order]
+        return {name: Fraction(value) for name, value in zip(names, env)}
 
 
 def _equalities(constraints: list[tuple[Poly, str]]) -> list[tuple[Poly, str]]:
@@ -151,8 +169,7 @@ def _margins(rest: list[tuple[Poly, str]], margin: float) -> list[float]:
     other bounds on the same expression leave. A condition's bound with its
     slack and its exact form next to it (demand - supply >= -1e-4 at the end
     of a step, <= 0 at the start of the next) leave 1e-4, and aims wider than
-    that pull the method off the equality between them (planetary-lander p01:
-    every candidate failed so, the valid plan's among them)."""
+    that pull the method off the equality between them."""
     def key(p: Poly) -> tuple[frozenset, Fraction]:
         """The expression of ``p`` up to its constant, scaled to a leading coefficient of 1."""
         terms = {m: c for m, c in p.items() if m}
@@ -273,9 +290,8 @@ def _compile_residuals(definitions: list[tuple[int, str]], checks: list[tuple[st
     """One function ``(e, margins) -> residuals``: it fills in the defined
     variables of the point ``e`` in order, then gives each check's value, an
     inequality's only where it misses its bound moved ``margins[k]`` inside.
-    (One compiled function instead of one lambda per expression: the finite
-    differences evaluate it once per free variable and iteration, most of the
-    method's time, and the calls took half of it.)"""
+    One compiled function rather than one lambda per expression, since the
+    finite differences evaluate it once per free variable and iteration."""
     lines = ["def residuals(e, m):"]
     lines += [f"    e[{i}] = {source}" for i, source in definitions]
     out = []
