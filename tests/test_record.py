@@ -50,7 +50,7 @@ def test_a_record_is_not_equal_to_another_class_with_the_same_values():
 
 
 def test_classes_of_one_shape_keep_their_own_field_names_and_defaults():
-    """__init__ code is shared by classes of one shape, with the names put in."""
+    """Each class's __init__ takes its own field names and defaults."""
     @record(frozen=True)
     class Pair:
         left: int

@@ -20,10 +20,10 @@ from __future__ import annotations
 
 import json
 import re
-from dataclasses import dataclass
 from fractions import Fraction
 
 from ..plan import Plan, PlanStep
+from ..record import record
 
 NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 STEP = re.compile(rf"^\s*(?P<time>{NUMBER})\??\s*:\s*(?P<body>.*?)"
@@ -35,7 +35,7 @@ WAIT = re.compile(rf"^\s*{NUMBER}\s*:\s*-+waiting-+\s*\[\s*(?P<until>{NUMBER})\s
 ENHSP_PLAN = "Found Plan:"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Vocabulary:
     """What the domain says about names in a plan: which schemas are durative (their
     ``[d]`` is a duration) and which are processes or events (never plan steps)."""
@@ -50,7 +50,7 @@ class Vocabulary:
                    happenings=frozenset(o.name.lower() for o in (*domain.processes, *domain.events)))
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Step:
     time: str
     name: str                  # 'refuel gen tank1'
@@ -60,7 +60,7 @@ class Step:
         return f"{self.time}: ({self.name})" + (f" [{self.duration}]" if self.duration is not None else "")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Extracted:
     steps: tuple[Step, ...] | None     # None: the output holds no plan
     said_no_plan: bool                 # the planner said it found none

@@ -26,15 +26,16 @@ import signal
 import subprocess
 import threading
 import time
-from dataclasses import dataclass
 from pathlib import Path
+
+from ..record import record
 
 PR_SET_CHILD_SUBREAPER = 36
 _live: set[int] = set()          # process groups still running, for kill_running()
 _live_lock = threading.Lock()
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Measurement:
     exit_code: int | None        # None when the process died of a signal
     signal: int | None

@@ -9,11 +9,11 @@ one JSON object (the fields of ``session.Run``).
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import sys
 from pathlib import Path
 
+from ..record import as_dict
 from .session import Planner, Settings, execute, vocabulary_of
 from .suite import Instance
 
@@ -37,7 +37,7 @@ def main(argv: list[str]) -> int:
     confirm = f"{args.command} --no-symmetry" if args.casplan else ""
     run = execute(instance, Planner(args.planner, args.command, args.casplan, confirm), settings,
                   vocabulary_of(args.domain))
-    print(json.dumps(dataclasses.asdict(run)))
+    print(json.dumps(as_dict(run)))
     return 0
 
 

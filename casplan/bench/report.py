@@ -15,7 +15,7 @@ import platform
 import re
 import statistics
 import subprocess
-from dataclasses import asdict, fields
+from ..record import as_dict, fields
 from pathlib import Path
 from typing import Callable, Iterable
 
@@ -32,12 +32,12 @@ LEGEND = ("Cells: wall seconds of the whole process, for a plan that casplan's v
 
 
 def write_csv(runs: Iterable[Run], path: Path) -> None:
-    names = [f.name for f in fields(Run)]
+    names = list(fields(Run))
     with open(path, "w", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=names)
         writer.writeheader()
         for run in runs:
-            writer.writerow({k: "" if v is None else v for k, v in asdict(run).items()})
+            writer.writerow({k: "" if v is None else v for k, v in as_dict(run).items()})
 
 
 def render(session: Session, plots: list[tuple[str, str]], *, level: int = 1, brief: bool = False,

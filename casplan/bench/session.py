@@ -21,12 +21,12 @@ import threading
 import time
 from collections import Counter, deque
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field, replace
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import TextIO
 
 from ..errors import CasplanError
+from ..record import field, record, replace
 from .extract import Extracted, Vocabulary, extract
 from .measure import Measurement, kill_running, measure
 from .suite import PACKAGE_ROOT, Instance
@@ -42,7 +42,7 @@ ERROR_WORD = re.compile(r"\berror\b", re.I)
 TRACEBACK = "Traceback (most recent call last):"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Planner:
     name: str
     command: str             # shell command; {domain} and {problem} are replaced per instance
@@ -109,7 +109,7 @@ def own_environment() -> dict[str, str]:
     return {**os.environ, "PYTHONPATH": str(PACKAGE_ROOT) + (os.pathsep + path if path else "")}
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Settings:
     mode: str                      # 'cumulative' | 'fixed'
     steps: int | None
@@ -124,7 +124,7 @@ class Settings:
     confirm: bool = True           # run casplan again without symmetry breaking where it found no plan
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Run:
     """One row of the CSV: one planner on one instance."""
     family: str
@@ -154,7 +154,7 @@ class Run:
         return self.verdict == "valid"
 
 
-@dataclass
+@record
 class Session:
     settings: Settings
     planners: list[Planner]

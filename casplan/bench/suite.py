@@ -7,16 +7,16 @@ from __future__ import annotations
 
 import fnmatch
 import re
-from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import CasplanError
+from ..record import record
 
 PACKAGE_ROOT = Path(__file__).resolve().parents[2]     # the directory holding casplan/
 BENCHMARKS = PACKAGE_ROOT.parent / "shared" / "benchmarks"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Instance:
     family: str        # the folder's name: one table of the report
     name: str          # 'p03'
