@@ -14,7 +14,7 @@ from casplan.task import load_task
 from casplan.expr import Fluent, Op, num
 from casplan.validate import read_plan, validate
 from casplan.validate.flow import Flow
-from casplan.validate.poly import Poly, real_roots
+from casplan.validate.poly import FloatPoly, real_roots
 
 DATA = Path(__file__).parent / "data" / "validator"
 
@@ -137,10 +137,10 @@ def test_undefined_fluent_is_an_error():
 # ---------------------------------------------------------------- building blocks
 
 def test_real_roots_of_polynomials():
-    assert real_roots(Poly.of(-2.0, 0.0, 0.5), 0.0, 10.0) == [2.0]
-    cubic = Poly.of(-6.0, 11.0, -6.0, 1.0)        # (t-1)(t-2)(t-3)
+    assert real_roots(FloatPoly.of(-2.0, 0.0, 0.5), 0.0, 10.0) == [2.0]
+    cubic = FloatPoly.of(-6.0, 11.0, -6.0, 1.0)        # (t-1)(t-2)(t-3)
     assert real_roots(cubic, 0.0, 10.0) == pytest.approx([1.0, 2.0, 3.0])
-    assert real_roots(Poly.of(1.0, 0.0, 1.0), -5.0, 5.0) == []
+    assert real_roots(FloatPoly.of(1.0, 0.0, 1.0), -5.0, 5.0) == []
 
 
 def test_flow_is_exact_for_triangular_systems_and_accurate_otherwise():

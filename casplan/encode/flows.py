@@ -36,7 +36,7 @@ from math import lcm
 
 from ..errors import UnsupportedError
 from ..record import field, record
-from ..task.dynamics import Poly, antiderivative, closed_form, integral, total_rates
+from ..task.dynamics import ExprPoly, antiderivative, closed_form, integral, total_rates
 from ..expr import Expr, Fluent, Num, Op, degree, fluents_of, linear_form, uses_duration
 from ..task.model import Rate
 from .names import rational
@@ -57,7 +57,7 @@ class Context:
     present: tuple[str, ...]
     absent: tuple[str, ...]
     rates: dict[Fluent, Expr]        # total rates of the fluents the rate depends on
-    poly: Poly | None                # the exact contribution in the elapsed time t, or None
+    poly: ExprPoly | None                # the exact contribution in the elapsed time t, or None
     copies: tuple[tuple[str, int], ...] = ()
 
     @property

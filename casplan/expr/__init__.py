@@ -10,9 +10,9 @@ This package is the bottom layer: it imports nothing of casplan but
 ``casplan.record``. ``numeric`` holds numbers and numeric expressions,
 ``conditions`` the logical ones.
 """
-from .conditions import (COMPARISONS, FALSE, NEGATED, TRUE, And, Atom, Compare, Condition, Equal,
-                         Not, Or, Quantified, atoms_of, compare_values, comparisons_of, conjuncts,
-                         make_and, make_or, push_negation)
+from .conditions import (COMPARISONS, FALSE, NEGATED, TRUE, And, Atom, Compare, Condition,
+                         DurationConstraint, Equal, Not, Or, Quantified, atoms_of, compare_values,
+                         comparisons_of, conjuncts, make_and, make_or, push_negation)
 from .numeric import (ARITHMETIC, FUNCTIONS, INTERNAL, LARGEST, MAX_EXACT_BITS, MAX_EXPONENT,
                       MAX_NUMBER_TEXT, ONE, SMALLEST, ZERO, DurationVar, Expr, Fluent, Num, Op,
                       apply_exact, apply_float, as_float, compile_expr, decimal, degree, evaluate,

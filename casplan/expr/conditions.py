@@ -86,6 +86,17 @@ class Quantified:
         return f"({self.kind} ({ps}) {self.body})"
 
 
+@record(frozen=True)
+class DurationConstraint:
+    """``(op ?duration value)`` of a durative action, with op in ``= <= >= < >``
+    and ``value`` over the state at the start of the action."""
+    op: str
+    value: Expr
+
+    def __str__(self) -> str:
+        return f"({self.op} ?duration {self.value})"
+
+
 Condition = Union[Atom, Not, And, Or, Compare, Equal, Quantified]
 
 TRUE = And(())

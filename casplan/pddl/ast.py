@@ -10,7 +10,7 @@ from fractions import Fraction
 from typing import Union
 
 from ..record import field, record
-from ..expr import Atom, Condition, Expr, Fluent
+from ..expr import Atom, Condition, DurationConstraint, Expr, Fluent
 
 
 @record(frozen=True)
@@ -86,13 +86,6 @@ class ActionSchema:
     precondition: Condition
     effects: tuple[Effect, ...]
     position: Position
-
-
-@record(frozen=True)
-class DurationConstraint:
-    """``(op ?duration value)`` with op in ``= <= >= < >``."""
-    op: str
-    value: Expr
 
 
 @record(frozen=True)

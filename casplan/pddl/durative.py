@@ -3,8 +3,8 @@ from __future__ import annotations
 
 from typing import Mapping
 
-from ..expr import COMPARISONS, Condition, make_and
-from .ast import ContinuousEffect, Domain, DurationConstraint, DurativeActionSchema, Effect
+from ..expr import COMPARISONS, Condition, DurationConstraint, make_and
+from .ast import ContinuousEffect, Domain, DurativeActionSchema, Effect
 from .effects import read_effects
 from .expressions import read_condition, read_expr
 from .reader import Node, SList, Sym

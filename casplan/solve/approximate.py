@@ -32,7 +32,7 @@ from ..encode.flows import Context, FlowModel
 from ..task.dynamics import TIME, closed_form
 from ..expr import Fluent
 from . import polynomial as P
-from .polynomial import Poly
+from .polynomial import RationalPoly
 from .system import EQ, GE, LE
 
 # 16 sub-steps of at most 1 from the start (measured against 8 of at most 2,
@@ -68,13 +68,13 @@ class Approximation:
     def describe(self) -> str:
         return f"{self.substeps} sub-steps of at most {float(self.length):g} per step"
 
-    def __call__(self, ctx: Context, target: str, duration: Poly, start: dict[Fluent, Poly],
-                 at: str) -> list[tuple[Poly, str, str | None]]:
+    def __call__(self, ctx: Context, target: str, duration: RationalPoly, start: dict[Fluent, RationalPoly],
+                 at: str) -> list[tuple[RationalPoly, str, str | None]]:
         """The constraints ``(poly, op, variable it defines)`` of context ``ctx``
         over a step (or part of one) of the given duration."""
-        out: list[tuple[Poly, str, str | None]] = []
+        out: list[tuple[RationalPoly, str, str | None]] = []
 
-        def auxiliary(op: str, args: list[Poly]) -> Poly:
+        def auxiliary(op: str, args: list[RationalPoly]) -> RationalPoly:
             name = f"x(w,{ctx.ident},{at},{len(out)})"
             w = P.variable(name)
             if op == "/":
@@ -101,12 +101,12 @@ class Approximation:
         key = (frozenset(ctx.rates), drivers, at)          # what the states follow
         ident = self.names.setdefault(key, len(self.names))
 
-        def rate(state: dict[Fluent, Poly]) -> Poly:
+        def rate(state: dict[Fluent, RationalPoly]) -> RationalPoly:
             return P.of_expr(ctx.rate, state, auxiliary)
 
-        total: Poly = {}
+        total: RationalPoly = {}
         if flows is not None:
-            def state(t: Poly) -> dict[Fluent, Poly]:
+            def state(t: RationalPoly) -> dict[Fluent, RationalPoly]:
                 return {**start, **{f: P.of_flow(flow, t, start) for f, flow in flows.items()}}
             for j in range(m):
                 for k, weight in ((2 * j, 1), (2 * j + 1, 4), (2 * j + 2, 1)):
@@ -129,7 +129,7 @@ class Approximation:
         return out
 
     @staticmethod
-    def _state(out: list, name: str, value: Poly) -> Poly:
+    def _state(out: list, name: str, value: RationalPoly) -> RationalPoly:
         """A sub-step state as a variable of its own, equal to ``value``."""
         out.append((P.add(P.variable(name), value, Fraction(-1)), EQ, name))
         return P.variable(name)

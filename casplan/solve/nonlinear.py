@@ -28,7 +28,7 @@ import clingo
 from ..encode.flows import FlowModel
 from ..encode.names import integer
 from . import polynomial as P
-from .polynomial import Poly
+from .polynomial import RationalPoly
 from .system import EQ, Residual, System, all_reasons
 from ..record import record
 
@@ -184,7 +184,7 @@ class NonlinearTheory:
 
     # ------------------------------------------------------------ constraints
 
-    def _linear(self, index: int, c: _Linear, present: tuple[int, ...] | None) -> Poly:
+    def _linear(self, index: int, c: _Linear, present: tuple[int, ...] | None) -> RationalPoly:
         """The polynomial of constraint ``index`` with the elements ``present``
         (None: all)."""
         key = (index, present)
@@ -197,7 +197,7 @@ class NonlinearTheory:
             found = self.cache[key] = P.linear(coeffs, -c.bound)
         return found
 
-    def _flow(self, sym: clingo.Symbol, exact: bool) -> list[tuple[Poly, str, str | None]]:
+    def _flow(self, sym: clingo.Symbol, exact: bool) -> list[tuple[RationalPoly, str, str | None]]:
         """The constraints of ``inflow(X,T)`` (the contribution of context X in
         step T) or ``inflow_at(X,x,T,P,Q)`` (the same up to P/Q of step T)."""
         key = sym if exact else (sym, self.approximation.substeps)

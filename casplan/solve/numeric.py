@@ -9,12 +9,12 @@ sines and exponentials, contributions) are computed forward from the others
 ("shooting"), which are mostly the end times of the steps, and a damped
 Gauss-Newton method (Levenberg-Marquardt, with a finite-difference Jacobian)
 moves those free variables until every equality holds to within 1e-9 (far
-below the validator's slack of 1e-4) and every inequality holds. Inequalities are aimed at with a margin relative to their
-bound: one-sided residuals that are just met have no gradient, so the method
-stalls between them; and a discretised flow that ends on a bound has no room
-left for its error (the caller passes a larger margin then). The margin never
-takes more than a quarter of the room between the bounds on one expression
-(``_margins``). A pair of opposite inequalities counts as an equality. It
+below the validator's slack of 1e-4) and every inequality holds. Inequalities
+are aimed at with a margin relative to their bound: one-sided residuals that
+are just met have no gradient, so the method stalls between them; and a
+discretised flow that ends on a bound has no room left for its error (the
+caller passes a larger margin then). The margin never takes more than a
+quarter of the room between the bounds on one expression (``_margins``). A pair of opposite inequalities counts as an equality. It
 starts from a solution of the linear constraints, and when it fails from
 there, tries again with its iterates kept inside the linear inequalities over
 the free variables that hold there (``_fenced``). When it fails, nothing is
@@ -28,7 +28,7 @@ from operator import mul
 
 from ..expr import apply_float, as_float
 from . import polynomial as P
-from .polynomial import Poly
+from .polynomial import RationalPoly
 from .system import EQ, LE
 
 TOLERANCE = 1e-9
@@ -63,7 +63,7 @@ class _Shooting:
     defined ones (``order``) are computed forward from them, and the other
     constraints (``rest``) give the residuals."""
 
-    def __init__(self, constraints, order: list[tuple[str, Poly]], margin: float):
+    def __init__(self, constraints, order: list[tuple[str, RationalPoly]], margin: float):
         self.order = order
         defined = {x for x, _ in order}
         self.rest = _equalities([(p, op) for p, op, _, x in constraints if x not in defined])
@@ -146,9 +146,9 @@ class _Shooting:
         return {name: Fraction(value) for name, value in zip(names, env)}
 
 
-def _equalities(constraints: list[tuple[Poly, str]]) -> list[tuple[Poly, str]]:
+def _equalities(constraints: list[tuple[RationalPoly, str]]) -> list[tuple[RationalPoly, str]]:
     """Opposite inequalities (p >= 0 and p <= 0) merged into p = 0."""
-    def key(p: Poly, sign: int):
+    def key(p: RationalPoly, sign: int):
         return frozenset((m, sign * c) for m, c in p.items())
     ge = {key(p, 1 if op != LE else -1) for p, op in constraints if op != EQ}
     out, seen = [], set()
@@ -163,14 +163,14 @@ def _equalities(constraints: list[tuple[Poly, str]]) -> list[tuple[Poly, str]]:
     return out
 
 
-def _margins(rest: list[tuple[Poly, str]], margin: float) -> list[float]:
+def _margins(rest: list[tuple[RationalPoly, str]], margin: float) -> list[float]:
     """How far inside each constraint of ``rest`` to aim: ``margin`` times its
     bound (at least ``margin``), but at most a quarter of the room that the
     other bounds on the same expression leave. A condition's bound with its
     slack and its exact form next to it (demand - supply >= -1e-4 at the end
     of a step, <= 0 at the start of the next) leave 1e-4, and aims wider than
     that pull the method off the equality between them."""
-    def key(p: Poly) -> tuple[frozenset, Fraction]:
+    def key(p: RationalPoly) -> tuple[frozenset, Fraction]:
         """The expression of ``p`` up to its constant, scaled to a leading coefficient of 1."""
         terms = {m: c for m, c in p.items() if m}
         lead = terms[min(terms)] if terms else Fraction(1)
@@ -193,7 +193,7 @@ def _margins(rest: list[tuple[Poly, str]], margin: float) -> list[float]:
     return out
 
 
-def _fenced(rest: list[tuple[Poly, str]], free: list[str], x: list[float]):
+def _fenced(rest: list[tuple[RationalPoly, str]], free: list[str], x: list[float]):
     """A projection onto the fences at ``x``, or None if there are none. The
     fences are the inequalities of ``rest`` that are linear in the free
     variables alone and hold at ``x``: mostly the order of the steps' end
@@ -226,7 +226,7 @@ def _fenced(rest: list[tuple[Poly, str]], free: list[str], x: list[float]):
     return namespace["project"]
 
 
-def _forward(constraints) -> list[tuple[str, Poly]] | None:
+def _forward(constraints) -> list[tuple[str, RationalPoly]] | None:
     """The kept definitions in an order in which each reads only variables
     defined before it (or free ones); None if they are circular. A call
     (casplan/solve/polynomial.py) is defined by the variable it reads."""
@@ -254,7 +254,7 @@ def _forward(constraints) -> list[tuple[str, Poly]] | None:
     return order if all(visit(x) for x in definitions) else None
 
 
-def _expression(p: Poly, index: dict[str, int]) -> str:
+def _expression(p: RationalPoly, index: dict[str, int]) -> str:
     """Python source of ``p``'s value over the point ``e``."""
     terms = []
     for mono, c in p.items():
@@ -265,7 +265,7 @@ def _expression(p: Poly, index: dict[str, int]) -> str:
     return "(" + (" + ".join(terms) or "0.0") + ")"
 
 
-def _definition(x: str, p: Poly, index: dict[str, int]) -> str:
+def _definition(x: str, p: RationalPoly, index: dict[str, int]) -> str:
     """Python source of ``x`` from ``p = 0``: linear in x (c*x + r = 0, c
     possibly a polynomial) or a square (x^2 + r = 0, the non-negative root); a
     call from the variable ``p`` it reads."""

@@ -14,40 +14,40 @@ from typing import Callable, Mapping
 from ..expr import Expr, Fluent, Num, evaluate as evaluate_expr, fluents_of, simplify
 
 Mono = tuple[tuple[str, int], ...]
-Poly = dict[Mono, Fraction]
+RationalPoly = dict[Mono, Fraction]
 
 ONE: Mono = ()
 
 
-def constant(value) -> Poly:
+def constant(value) -> RationalPoly:
     value = Fraction(value)
     return {ONE: value} if value else {}
 
 
-def variable(name: str) -> Poly:
+def variable(name: str) -> RationalPoly:
     return {((name, 1),): Fraction(1)}
 
 
-def linear(coeffs: Mapping[str, Fraction], const: Fraction = Fraction(0)) -> Poly:
-    out: Poly = {((x, 1),): Fraction(c) for x, c in coeffs.items() if c}
+def linear(coeffs: Mapping[str, Fraction], const: Fraction = Fraction(0)) -> RationalPoly:
+    out: RationalPoly = {((x, 1),): Fraction(c) for x, c in coeffs.items() if c}
     if const:
         out[ONE] = Fraction(const)
     return out
 
 
-def add(p: Poly, q: Poly, k: Fraction = Fraction(1)) -> Poly:
+def add(p: RationalPoly, q: RationalPoly, k: Fraction = Fraction(1)) -> RationalPoly:
     """p + k*q."""
     out = dict(p)
     _accumulate(out, q, k)
     return out
 
 
-def _accumulate(out: Poly, q: Poly, k: Fraction = Fraction(1)) -> None:
+def _accumulate(out: RationalPoly, q: RationalPoly, k: Fraction = Fraction(1)) -> None:
     for m, c in q.items():
         _add_term(out, m, k * c)
 
 
-def _add_term(out: Poly, m: Mono, c: Fraction) -> None:
+def _add_term(out: RationalPoly, m: Mono, c: Fraction) -> None:
     """Add ``c`` times the monomial ``m`` to ``out``, keeping no zero coefficient."""
     v = out.get(m)
     v = c if v is None else v + c      # 0 + c, a new Fraction, took a third of reduce's time
@@ -57,7 +57,7 @@ def _add_term(out: Poly, m: Mono, c: Fraction) -> None:
         out.pop(m, None)
 
 
-def scale(p: Poly, k: Fraction) -> Poly:
+def scale(p: RationalPoly, k: Fraction) -> RationalPoly:
     return {m: k * c for m, c in p.items()} if k else {}
 
 
@@ -72,33 +72,33 @@ def _mono_mul(a: Mono, b: Mono) -> Mono:
     return tuple(sorted(powers.items()))
 
 
-def mul(p: Poly, q: Poly) -> Poly:
-    out: Poly = {}
+def mul(p: RationalPoly, q: RationalPoly) -> RationalPoly:
+    out: RationalPoly = {}
     for m1, c1 in p.items():
         for m2, c2 in q.items():
             _add_term(out, _mono_mul(m1, m2), c1 * c2)
     return out
 
 
-def power(p: Poly, n: int) -> Poly:
+def power(p: RationalPoly, n: int) -> RationalPoly:
     out = p if n else constant(1)
     for _ in range(n - 1):
         out = mul(out, p)
     return out
 
 
-def variables(p: Poly) -> set[str]:
+def variables(p: RationalPoly) -> set[str]:
     return {x for m in p for x, _ in m}
 
 
-def degree(p: Poly) -> float:
+def degree(p: RationalPoly) -> float:
     """The total degree; infinite with a call, which is no polynomial."""
     if any(x.startswith("call(") for m in p for x, _ in m):
         return float("inf")
     return max((sum(n for _, n in m) for m in p), default=0)
 
 
-def call(op: str, x: str) -> Poly:
+def call(op: str, x: str) -> RationalPoly:
     """``op(x)`` (sin, cos, exp, ... of the variable x) as a variable of its own,
     which the numerical solver (casplan/solve/numeric.py) computes from x and
     which no other solver is given (the contexts that have calls are approximate)."""
@@ -113,17 +113,17 @@ def called(name: str) -> tuple[str, str] | None:
     return op, x
 
 
-def substitute(p: Poly, x: str, q: Poly) -> Poly:
+def substitute(p: RationalPoly, x: str, q: RationalPoly) -> RationalPoly:
     """``p`` with the variable ``x`` replaced by ``q``."""
     return substitute_all(p, {x: q})
 
 
-def substitute_all(p: Poly, values: Mapping[str, Poly]) -> Poly:
+def substitute_all(p: RationalPoly, values: Mapping[str, RationalPoly]) -> RationalPoly:
     """``p`` with every variable x of ``values`` replaced by ``values[x]``, in
     one pass (so no value may contain a variable of ``values``): one
     substitution after the other copied the whole polynomial each time."""
-    out: Poly = {}
-    powers: dict[tuple[str, int], Poly] = {}
+    out: RationalPoly = {}
+    powers: dict[tuple[str, int], RationalPoly] = {}
     for m, c in p.items():
         factors = [item for item in m if item[0] in values]
         if not factors:
@@ -141,7 +141,7 @@ def substitute_all(p: Poly, values: Mapping[str, Poly]) -> Poly:
     return out
 
 
-def solvable_for(p: Poly, x: str) -> Fraction | None:
+def solvable_for(p: RationalPoly, x: str) -> Fraction | None:
     """The coefficient of ``x`` when ``p`` is linear in ``x`` with a constant
     coefficient (so ``p = 0`` can be solved for it), else None."""
     coeff = None
@@ -154,7 +154,7 @@ def solvable_for(p: Poly, x: str) -> Fraction | None:
     return coeff
 
 
-def evaluate(p: Poly, values: Mapping[str, Fraction]) -> Fraction:
+def evaluate(p: RationalPoly, values: Mapping[str, Fraction]) -> Fraction:
     total = Fraction(0)
     for m, c in p.items():
         term = c
@@ -164,8 +164,8 @@ def evaluate(p: Poly, values: Mapping[str, Fraction]) -> Fraction:
     return total
 
 
-def of_expr(e: Expr, values: Mapping[Fluent, Poly],
-            auxiliary: Callable[[str, list[Poly]], Poly] | None = None) -> Poly:
+def of_expr(e: Expr, values: Mapping[Fluent, RationalPoly],
+            auxiliary: Callable[[str, list[RationalPoly]], RationalPoly] | None = None) -> RationalPoly:
     """A task expression over the fluents ``values``. Operators that are not
     polynomial (division by a variable, square root) go to ``auxiliary``,
     which stands for them by a new variable; without it they are a ValueError."""
@@ -176,7 +176,7 @@ def of_expr(e: Expr, values: Mapping[Fluent, Poly],
         return constant(e.value if isinstance(e, Num) else Fraction(evaluate_expr(e, {})))
     args = [of_expr(a, values, auxiliary) for a in e.args]
     if e.op in ("+", "-", "neg"):
-        out: Poly = {}
+        out: RationalPoly = {}
         for i, a in enumerate(args):
             negative = e.op == "neg" or (e.op == "-" and (i > 0 or len(args) == 1))
             out = add(out, a, Fraction(-1 if negative else 1))
@@ -197,10 +197,10 @@ def of_expr(e: Expr, values: Mapping[Fluent, Poly],
     return auxiliary(e.op, args)
 
 
-def of_flow(flow, t: Poly, values: Mapping[Fluent, Poly]) -> Poly:
+def of_flow(flow, t: RationalPoly, values: Mapping[Fluent, RationalPoly]) -> RationalPoly:
     """A closed-form flow (``casplan.task.dynamics``: coefficients of t**0, t**1,
     ... over the start values) at the time ``t``."""
-    out: Poly = {}
+    out: RationalPoly = {}
     for coeff in reversed(flow):
         out = add(mul(out, t), of_expr(coeff, values))
     return out

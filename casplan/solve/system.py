@@ -18,7 +18,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 from . import polynomial as P
-from .polynomial import Poly
+from .polynomial import RationalPoly
 from ..record import field, record
 
 EQ, LE, GE = "=", "<=", ">="
@@ -47,8 +47,8 @@ class Residual:
     """What is left of a system: constraints ``(poly, op, reasons, defines)``
     over its free variables (``defines`` names the variable a kept definition
     defines), or the reasons of a constraint that became constant and false."""
-    constraints: list[tuple[Poly, str, int, str | None]] = field(default_factory=list)
-    definitions: dict[str, Poly] = field(default_factory=dict)
+    constraints: list[tuple[RationalPoly, str, int, str | None]] = field(default_factory=list)
+    definitions: dict[str, RationalPoly] = field(default_factory=dict)
     conflict: int | None = None
 
     @property
@@ -64,12 +64,12 @@ class Residual:
 
 class System:
     def __init__(self) -> None:
-        self.equalities: list[tuple[Poly, int]] = []
-        self.comparisons: list[tuple[Poly, str, int, str | None] | None] = []   # None: merged
+        self.equalities: list[tuple[RationalPoly, int]] = []
+        self.comparisons: list[tuple[RationalPoly, str, int, str | None] | None] = []   # None: merged
         self.protected: set[str] = set()
         self.bounds: dict[frozenset, int] = {}   # q >= 0 (_terms) -> its index in comparisons
 
-    def add(self, poly: Poly, op: str, reasons: int, defines: str | None = None) -> None:
+    def add(self, poly: RationalPoly, op: str, reasons: int, defines: str | None = None) -> None:
         """``poly op 0``. An equality that ``defines`` a variable is kept as it
         is and the variable is never eliminated: substituting one sub-step
         state of a discretised flow into the next would double the degree of
@@ -92,17 +92,17 @@ class System:
             self.comparisons.append((poly, op, reasons, None))
 
     def reduce(self) -> Residual:
-        defs: dict[str, Poly] = {}
+        defs: dict[str, RationalPoly] = {}
         why: dict[str, int] = {}
         users: dict[str, set[str]] = {}        # free variable -> definitions that read it
 
-        def substituted(p: Poly, reasons: int) -> tuple[Poly, int]:
+        def substituted(p: RationalPoly, reasons: int) -> tuple[RationalPoly, int]:
             found = P.variables(p) & defs.keys()
             for x in found:
                 reasons |= why[x]
             return (P.substitute_all(p, defs) if found else p), reasons
 
-        def define(x: str, q: Poly, reasons: int) -> None:
+        def define(x: str, q: RationalPoly, reasons: int) -> None:
             for y in users.pop(x, ()):
                 if y in defs:
                     defs[y] = P.substitute(defs[y], x, q)
@@ -114,7 +114,7 @@ class System:
                 users.setdefault(z, set()).add(x)
 
         out = Residual(definitions=defs)
-        pending: list[tuple[Poly, str, int, str | None]] = []
+        pending: list[tuple[RationalPoly, str, int, str | None]] = []
         for p, reasons in self.equalities:
             p, reasons = substituted(p, reasons)
             candidates = [x for x in P.variables(p) - self.protected
@@ -137,7 +137,7 @@ class System:
         return out
 
 
-def _terms(p: Poly, sign: int) -> frozenset:
+def _terms(p: RationalPoly, sign: int) -> frozenset:
     """The terms of ``sign * p``, coefficients as integer pairs: hashing and
     multiplying Fractions cost more than the rest of ``System.add``."""
     return frozenset((m, sign * c.numerator, c.denominator) for m, c in p.items())

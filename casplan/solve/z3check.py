@@ -16,7 +16,7 @@ from fractions import Fraction
 import z3
 
 from . import polynomial as P
-from .polynomial import Poly
+from .polynomial import RationalPoly
 from .system import EQ, LE, all_reasons, pivot_order
 
 
@@ -26,7 +26,7 @@ CORE_TIMEOUT_MS = 250
 _CONTEXT = threading.Lock()
 
 
-def solve(constraints: list[tuple[Poly, str, int, str | None]], timeout_ms: int):
+def solve(constraints: list[tuple[RationalPoly, str, int, str | None]], timeout_ms: int):
     """('sat', values of the variables), or ('unsat' | 'unknown', reasons)."""
     with _CONTEXT:
         return _solve(constraints, timeout_ms)
@@ -86,7 +86,7 @@ def _core(formulas, constraints, timeout_ms: int) -> int:
     return reasons
 
 
-def _smt(p: Poly) -> str:
+def _smt(p: RationalPoly) -> str:
     terms = []
     for mono, c in p.items():
         n = str(c.numerator) if c >= 0 else f"(- {-c.numerator})"

@@ -13,29 +13,31 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Iterable, Mapping
 
-from .model import Rate
 from ..expr import ZERO, DurationVar, Expr, Fluent, Num, Op, fluents_of, simplify
+from .model import Rate
 
-Poly = tuple[Expr, ...]       # coefficients of t**0, t**1, ...: expressions in the start values
+# A polynomial in the elapsed time t: the coefficients of t**0, t**1, ...,
+# expressions in the fluents' values at the start of the step
+ExprPoly = tuple[Expr, ...]
 
 
-def _trim(p: list[Expr]) -> Poly:
+def _trim(p: list[Expr]) -> ExprPoly:
     out = [simplify(c) for c in p]
     while out and out[-1] == ZERO:
         out.pop()
     return tuple(out)
 
 
-def _add(p: Poly, q: Poly) -> Poly:
+def _add(p: ExprPoly, q: ExprPoly) -> ExprPoly:
     n = max(len(p), len(q))
     return _trim([Op("+", tuple(x[i] for x in (p, q) if i < len(x))) for i in range(n)])
 
 
-def _scale(p: Poly, k: Expr) -> Poly:
+def _scale(p: ExprPoly, k: Expr) -> ExprPoly:
     return _trim([Op("*", (k, c)) for c in p])
 
 
-def _mul(p: Poly, q: Poly) -> Poly:
+def _mul(p: ExprPoly, q: ExprPoly) -> ExprPoly:
     if not p or not q:
         return ()
     terms: list[list[Expr]] = [[] for _ in range(len(p) + len(q) - 1)]
@@ -45,18 +47,18 @@ def _mul(p: Poly, q: Poly) -> Poly:
     return _trim([Op("+", tuple(t)) for t in terms])
 
 
-def _integrate(p: Poly) -> Poly:
+def _integrate(p: ExprPoly) -> ExprPoly:
     """The antiderivative that is 0 at t = 0."""
     return _trim([ZERO] + [Op("*", (Num(Fraction(1, i + 1)), c)) for i, c in enumerate(p)])
 
 
-def _constant(p: Poly) -> Expr | None:
+def _constant(p: ExprPoly) -> Expr | None:
     if len(p) > 1:
         return None
     return p[0] if p else ZERO
 
 
-def _as_poly(expr: Expr, flows: Mapping[Fluent, Poly]) -> Poly | None:
+def _as_poly(expr: Expr, flows: Mapping[Fluent, ExprPoly]) -> ExprPoly | None:
     """``expr`` along the flows as a polynomial in t, or None if it is not one."""
     if isinstance(expr, (Num, DurationVar)):
         return _trim([expr])
@@ -67,7 +69,7 @@ def _as_poly(expr: Expr, flows: Mapping[Fluent, Poly]) -> Poly | None:
         return None
     op = expr.op
     if op == "+":
-        out: Poly = ()
+        out: ExprPoly = ()
         for p in parts:
             out = _add(out, p)
         return out
@@ -113,7 +115,7 @@ def total_rates(rates: Iterable[Rate]) -> dict[Fluent, Expr]:
     return {f: simplify(Op("+", tuple(rs))) for f, rs in per_fluent.items()}
 
 
-def closed_form(rates: Mapping[Fluent, Expr]) -> dict[Fluent, Poly] | None:
+def closed_form(rates: Mapping[Fluent, Expr]) -> dict[Fluent, ExprPoly] | None:
     """The polynomial flow of every changing fluent for the given total rates,
     or None when the system is not triangular-polynomial (then it has to be
     integrated numerically or discretised)."""
@@ -136,7 +138,7 @@ def closed_form(rates: Mapping[Fluent, Expr]) -> dict[Fluent, Poly] | None:
 
     if not all(visit(f) for f in sorted(changing, key=str)):
         return None
-    flows: dict[Fluent, Poly] = {}
+    flows: dict[Fluent, ExprPoly] = {}
     for f in order:
         rate = _as_poly(rates[f], flows)
         if rate is None:
@@ -145,14 +147,14 @@ def closed_form(rates: Mapping[Fluent, Expr]) -> dict[Fluent, Poly] | None:
     return flows
 
 
-def integral(rate: Expr, flows: Mapping[Fluent, Poly]) -> Poly | None:
+def integral(rate: Expr, flows: Mapping[Fluent, ExprPoly]) -> ExprPoly | None:
     """The integral from 0 to t of ``rate`` along ``flows``: what one source with
     that rate contributes to its fluent within a step (None if not a polynomial)."""
     p = _as_poly(rate, flows)
     return None if p is None else _integrate(p)
 
 
-def evaluate_poly(p: Poly, t: Expr) -> Expr:
+def evaluate_poly(p: ExprPoly, t: Expr) -> Expr:
     """The flow's value at time ``t`` (an expression, e.g. the step's duration)."""
     terms = [c if i == 0 else Op("*", (c, Op("^", (t, Num(Fraction(i)))))) for i, c in enumerate(p)]
     return simplify(Op("+", tuple(terms))) if terms else ZERO
@@ -166,11 +168,11 @@ TIME = Fluent("#t")          # the elapsed time in an antiderivative
 # A rate along polynomial flows as a polynomial in t plus waves: k * f(a + b*t)
 # for f in sin, cos, exp, with k, a, b expressions in the start values
 Wave = tuple[Expr, str, Expr, Expr]
-Series = tuple[Poly, tuple[Wave, ...]]
+Series = tuple[ExprPoly, tuple[Wave, ...]]
 WAVES = ("sin", "cos", "exp")
 
 
-def antiderivative(rate: Expr, flows: Mapping[Fluent, Poly]) -> Expr | None:
+def antiderivative(rate: Expr, flows: Mapping[Fluent, ExprPoly]) -> Expr | None:
     """The integral from 0 to ``TIME`` of ``rate`` along ``flows``, exact, when
     the rate is a polynomial in t plus constant multiples of sin, cos or exp of
     arguments linear in t (a heading that turns at a constant rate, a decay
@@ -193,7 +195,7 @@ def antiderivative(rate: Expr, flows: Mapping[Fluent, Poly]) -> Expr | None:
     return simplify(Op("+", tuple(terms)))
 
 
-def _series(expr: Expr, flows: Mapping[Fluent, Poly]) -> Series | None:
+def _series(expr: Expr, flows: Mapping[Fluent, ExprPoly]) -> Series | None:
     """``expr`` along the flows as a Series, or None if it is not one."""
     if not (isinstance(expr, Op) and expr.op in ("+", "-", "neg", "*", "/") + WAVES):
         p = _as_poly(expr, flows)
@@ -228,7 +230,7 @@ def _series(expr: Expr, flows: Mapping[Fluent, Poly]) -> Series | None:
         return _scale_series(parts[0], Op("/", (Num(Fraction(1)), divisor)))
     signs = [-1 if op == "neg" or (op == "-" and (i > 0 or len(parts) == 1)) else 1
              for i in range(len(parts))]
-    poly: Poly = ()
+    poly: ExprPoly = ()
     waves: tuple[Wave, ...] = ()
     for sign, p in zip(signs, parts):
         p = _scale_series(p, Num(Fraction(sign))) if sign < 0 else p

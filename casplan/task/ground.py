@@ -15,9 +15,10 @@ from ..limits import checkpoint
 from ..pddl import ast
 from ..pddl.types import Types
 from . import model
-from ..expr import (FALSE, TRUE, And, Atom, Compare, Condition, Equal, Fluent, Not, Num, Or,
-                   Quantified, compare_values, conjuncts, fluents_of, in_range, make_and, make_or,
-                   numbers_of, out_of_range, rough, simplify, substitute)
+from ..expr import (FALSE, TRUE, And, Atom, Compare, Condition, DurationConstraint, Equal,
+                   Fluent, Not, Num, Or, Quantified, compare_values, conjuncts, fluents_of,
+                   in_range, make_and, make_or, numbers_of, out_of_range, rough, simplify,
+                   substitute)
 
 Binding = dict[str, str]
 
@@ -220,7 +221,7 @@ class Grounder:
         args = tuple(binding[v] for v, _ in schema.params)
         return model.DurativeAction(
             name=" ".join((schema.name,) + args), schema=schema.name, args=args,
-            duration=tuple(model.DurationConstraint(d.op, self.expr(d.value, binding))
+            duration=tuple(DurationConstraint(d.op, self.expr(d.value, binding))
                            for d in schema.duration),
             at_start=self.condition(schema.at_start, binding),
             over_all=self.condition(schema.over_all, binding),

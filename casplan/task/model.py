@@ -11,7 +11,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Callable, Iterator
 
-from ..expr import Atom, Condition, Expr, Fluent, TRUE
+from ..expr import TRUE, Atom, Condition, DurationConstraint, Expr, Fluent
 from ..record import field, record
 
 
@@ -52,15 +52,6 @@ class Rate:
 
     def __str__(self) -> str:
         return f"d{self.fluent}/dt += {self.rate}"
-
-
-@record(frozen=True)
-class DurationConstraint:
-    op: str        # '=', '<=', '>=', '<', '>'
-    value: Expr    # over the state at the start of the action
-
-    def __str__(self) -> str:
-        return f"({self.op} ?duration {self.value})"
 
 
 @record(frozen=True)

@@ -27,7 +27,7 @@ from typing import Callable, Mapping
 from ..limits import checkpoint
 from ..expr import DurationVar, Expr, Fluent, Num, Op, as_float, compile_expr, fluents_of
 from .conditions import value
-from .poly import Poly, ZERO_POLY
+from .poly import FloatPoly, ZERO_POLY
 
 TOLERANCE = 1e-10
 MAX_STEPS = 50_000         # attempted steps of one flow, which bound its time
@@ -72,9 +72,9 @@ class Flow:
 
     # ------------------------------------------------------------ exact case
 
-    def _solve_polynomially(self) -> dict[Fluent, Poly] | None:
+    def _solve_polynomially(self) -> dict[Fluent, FloatPoly] | None:
         """Polynomials of the changing fluents when the system is triangular."""
-        polys: dict[Fluent, Poly] = {}
+        polys: dict[Fluent, FloatPoly] = {}
         pending = dict(self.derivatives)
         while pending:
             ready = [f for f, e in pending.items() if not (fluents_of(e) & pending.keys())]
@@ -87,7 +87,7 @@ class Flow:
                 polys[f] = rate.integral(self.start[f])
         return polys
 
-    def poly(self, expr: Expr) -> Poly | None:
+    def poly(self, expr: Expr) -> FloatPoly | None:
         """``expr`` along the flow as a polynomial in the elapsed time, if it is one."""
         if self.polys is None:
             return None
@@ -192,27 +192,28 @@ class Flow:
         values.update(zip(self.changing, x))   # the constants come after
         return values
 
-    def curve(self, expr: Expr) -> Callable[[float], float] | Poly:
-        """``expr`` as a function of the elapsed time: a Poly when exact."""
+    def curve(self, expr: Expr) -> Callable[[float], float] | FloatPoly:
+        """``expr`` as a function of the elapsed time: a FloatPoly when exact."""
         p = self.poly(expr)
         if p is not None:
             return p
         return lambda t: value(expr, self.at(t))
 
 
-def to_poly(expr: Expr, polys: Mapping[Fluent, Poly], constants: Mapping[Fluent, float]) -> Poly | None:
+def to_poly(expr: Expr, polys: Mapping[Fluent, FloatPoly],
+            constants: Mapping[Fluent, float]) -> FloatPoly | None:
     """``expr`` as a polynomial in time, fluents in ``polys`` being the changing
     ones and others read from ``constants``; None if it is not a polynomial."""
     if isinstance(expr, Num):
-        return Poly.of(as_float(expr.value))
+        return FloatPoly.of(as_float(expr.value))
     if isinstance(expr, Fluent):
         if expr in polys:
             return polys[expr]
-        return Poly.of(value(expr, constants))
+        return FloatPoly.of(value(expr, constants))
     if isinstance(expr, DurationVar):
         return None
     if not (fluents_of(expr) & polys.keys()):
-        return Poly.of(value(expr, constants))
+        return FloatPoly.of(value(expr, constants))
     args = [to_poly(a, polys, constants) for a in expr.args]
     if any(a is None for a in args):
         return None
@@ -230,13 +231,13 @@ def to_poly(expr: Expr, polys: Mapping[Fluent, Poly], constants: Mapping[Fluent,
     if op == "neg":
         return -args[0]
     if op == "*":
-        out = Poly.of(1.0)
+        out = FloatPoly.of(1.0)
         for a in args:
             out = out * a
         return out
     if op == "/" and args[1].degree == 0 and args[1].coeffs[0] != 0:
         divisor = args[1].coeffs[0]
-        return Poly.of(*(c / divisor for c in args[0].coeffs))
+        return FloatPoly.of(*(c / divisor for c in args[0].coeffs))
     if op == "^" and args[1].degree <= 0:
         n = args[1].coeffs[0] if args[1].coeffs else 0.0
         if n >= 0 and n == int(n):

@@ -13,16 +13,16 @@ from ..record import record
 
 
 @record(frozen=True)
-class Poly:
+class FloatPoly:
     """``coeffs[i]`` is the coefficient of ``t**i``; no trailing zeros."""
     coeffs: tuple[float, ...]
 
     @staticmethod
-    def of(*coeffs: float) -> "Poly":
+    def of(*coeffs: float) -> "FloatPoly":
         cs = list(coeffs)
         while cs and cs[-1] == 0:
             cs.pop()
-        return Poly(tuple(cs))
+        return FloatPoly(tuple(cs))
 
     @property
     def degree(self) -> int:
@@ -34,19 +34,19 @@ class Poly:
             r = r * t + c
         return r
 
-    def __add__(self, other: "Poly") -> "Poly":
+    def __add__(self, other: "FloatPoly") -> "FloatPoly":
         a, b = self.coeffs, other.coeffs
         n = max(len(a), len(b))
-        return Poly.of(*((a[i] if i < len(a) else 0.0) + (b[i] if i < len(b) else 0.0)
-                         for i in range(n)))
+        return FloatPoly.of(*((a[i] if i < len(a) else 0.0) + (b[i] if i < len(b) else 0.0)
+                              for i in range(n)))
 
-    def __neg__(self) -> "Poly":
-        return Poly(tuple(-c for c in self.coeffs))
+    def __neg__(self) -> "FloatPoly":
+        return FloatPoly(tuple(-c for c in self.coeffs))
 
-    def __sub__(self, other: "Poly") -> "Poly":
+    def __sub__(self, other: "FloatPoly") -> "FloatPoly":
         return self + (-other)
 
-    def __mul__(self, other: "Poly") -> "Poly":
+    def __mul__(self, other: "FloatPoly") -> "FloatPoly":
         a, b = self.coeffs, other.coeffs
         if not a or not b:
             return ZERO_POLY
@@ -54,26 +54,26 @@ class Poly:
         for i, x in enumerate(a):
             for j, y in enumerate(b):
                 out[i + j] += x * y
-        return Poly.of(*out)
+        return FloatPoly.of(*out)
 
-    def power(self, n: int) -> "Poly":
-        result = Poly.of(1.0)
+    def power(self, n: int) -> "FloatPoly":
+        result = FloatPoly.of(1.0)
         for _ in range(n):
             result = result * self
         return result
 
-    def derivative(self) -> "Poly":
-        return Poly.of(*(i * c for i, c in enumerate(self.coeffs) if i > 0))
+    def derivative(self) -> "FloatPoly":
+        return FloatPoly.of(*(i * c for i, c in enumerate(self.coeffs) if i > 0))
 
-    def integral(self, constant: float) -> "Poly":
+    def integral(self, constant: float) -> "FloatPoly":
         """The antiderivative whose value at 0 is ``constant``."""
-        return Poly.of(constant, *(c / (i + 1) for i, c in enumerate(self.coeffs)))
+        return FloatPoly.of(constant, *(c / (i + 1) for i, c in enumerate(self.coeffs)))
 
 
-ZERO_POLY = Poly(())
+ZERO_POLY = FloatPoly(())
 
 
-def real_roots(p: Poly, lo: float, hi: float) -> list[float]:
+def real_roots(p: FloatPoly, lo: float, hi: float) -> list[float]:
     """Sorted real roots of ``p`` in [lo, hi] (a root of even multiplicity is found
     too, as a critical point where ``p`` vanishes). Isolates roots between the
     roots of the derivative, where ``p`` is monotone, then bisects."""

@@ -20,7 +20,7 @@ from ..expr import Compare, Condition, compare_values, comparisons_of, conjuncts
 from .conditions import (Undefined, comparer, exact_compare, holds, holds_if_defined,
                          violated_part)
 from .flow import Flow
-from .poly import Poly, bisect, real_roots
+from .poly import FloatPoly, bisect, real_roots
 
 AT_ROOT = 1e-9      # a root is where a changing comparison is met, up to rounding
 # VAL drops the roots that lie within 0.01 of the start of an interval
@@ -51,7 +51,7 @@ class Along:
                 curve = self.flow.curve(c.difference())
             except Undefined:
                 continue                      # an undefined comparison never changes
-            if isinstance(curve, Poly):
+            if isinstance(curve, FloatPoly):
                 points.update(real_roots(curve, 0.0, self.horizon))
             else:
                 points.update(_sampled_roots(curve, self.flow.sample_times(self.horizon),
@@ -164,7 +164,7 @@ def _ends(cond: Condition, along: Along, accuracy: float,
             p = along.flow.curve(c.difference())
         except Undefined:
             continue
-        if not isinstance(p, Poly) or p.degree < 1:
+        if not isinstance(p, FloatPoly) or p.degree < 1:
             continue
         if c.op in ("<", "<="):
             p = -p
