@@ -9,7 +9,10 @@ validator all take.
   happening (a step or a timed initial literal) if one is ("Event
   preconditions are not permitted to be satisfied in the initial state",
   ``Events::triggerDiscreteEvents``); a plan without happenings it judges by
-  the goal in the initial state alone, firing nothing.
+  the goal in the initial state alone, firing nothing. After a happening VAL
+  starts and fires only what the happening's changes offer, and of a
+  function changed at several instances only one instance's
+  (casplan/validate/triggers.py): the encoding keeps such changes apart.
 - ``exact``: the reading of ENHSP, Patty and Nyx. Comparisons are exact
   (``(> x 0)`` is false at ``x = 0``), up to the rounding of the validator's
   floating-point arithmetic (``EXACT_TOLERANCE``: a value within it of the
@@ -43,10 +46,11 @@ class Semantics:
     events_first: bool           # events enabled at a happening's instant fire before it
     end_by_waiting: bool         # a plan may end after its last happening, at @PlanEND
     initial_events: bool         # events enabled in the initial state fire (or forbid plans)
+    val_triggers: bool           # after a happening, only what VAL's Events.cpp offers
 
 
-VAL = Semantics("val", Fraction(1, 10_000), 0.01, False, False, False)
-EXACT = Semantics("exact", Fraction(0), 0.0, True, True, True)
+VAL = Semantics("val", Fraction(1, 10_000), 0.01, False, False, False, True)
+EXACT = Semantics("exact", Fraction(0), 0.0, True, True, True, False)
 SEMANTICS = {s.name: s for s in (VAL, EXACT)}
 
 

@@ -140,6 +140,26 @@ def test_under_val_an_event_enabled_at_0_leaves_the_empty_plan_or_none(tmp_path,
     assert "(crash) is enabled in the initial state" in capsys.readouterr().err
 
 
+def test_under_exact_events_changing_instances_of_a_watched_function_fire_together():
+    """Both releases fire at time 0 and change queue a and queue b, which drain
+    compares; VAL would then consider one instance only, the exact reading
+    has no such rule, so the encoding must not keep them apart."""
+    found = plan(task_of("buffers"), PlannerOptions(semantics="exact", max_steps=3))
+    assert found.status == "plan", found.message
+    assert plan(task_of("buffers"), PlannerOptions(max_steps=3)).status == "bound"
+
+
+def test_vals_trigger_rule_is_vals_only():
+    """utc p02, three signals switched at once (tests/test_val_agreement.py):
+    VAL starts the green of one intersection only; the exact reading all."""
+    folder = BENCHMARKS / "utc"
+    task = load_task(folder / "domain.pddl", folder / "p02.pddl")
+    text = "".join(f"5: (switchtrafficsignal {i})\n" for i in ("ter1", "ter2", "ter3"))
+    assert validate(task, read_plan(text, task), 0.001, VAL).category == "val-trigger"
+    exact = validate(task, read_plan(text, task, semantics=EXACT), 0.001, EXACT)
+    assert exact.category == "goal-not-satisfied", exact.message
+
+
 def test_ot_car_is_planned_under_exact_and_its_printed_plan_validates(tmp_path, capsys):
     """ot-car p01: crash_1 of the car with itself, (> (- (d c) (d c)) 0), holds
     at time 0 within VAL's slack, so that no plan is valid under VAL's reading."""

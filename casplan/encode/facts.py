@@ -43,8 +43,9 @@ class Options:
     """How to encode. ``separation``: least time between two steps with planned
     happenings (VAL's tolerance); ``slack``: the validator's comparison slack;
     ``margin``: how far a strict requirement stays from its bound;
-    ``end_by_waiting``: the plan may end by waiting after its last happening
-    (both as casplan/semantics.py has them)."""
+    ``end_by_waiting``: the plan may end by waiting after its last happening;
+    ``val_triggers``: changes to two instances of a function that a process or
+    event compares interfere (all as casplan/semantics.py has them)."""
     variant: str = "basic"
     separation: Fraction = Fraction(1, 100)
     slack: Fraction = Fraction(1, 10_000)
@@ -52,6 +53,7 @@ class Options:
     symmetry: bool = True
     idle_tail: bool = False      # plans may end before the last step
     end_by_waiting: bool = False
+    val_triggers: bool = True
 
 
 @record
@@ -282,12 +284,13 @@ class _FactWriter:
         self.current = None
 
     def interference(self) -> None:
-        """Pairs of happenings that interfere, given the fluents that the
-        conditions of processes and events compare."""
+        """Pairs of happenings that interfere, given (under VAL's triggers) the
+        fluents that the conditions of processes and events compare."""
         self.lines.append("% happenings that interfere")
         watched = frozenset(f.name for x in (*self.task.processes, *self.task.events)
                             for c in comparisons_of(x.precondition)
-                            for f in fluents_of(c.left) | fluents_of(c.right))
+                            for f in fluents_of(c.left) | fluents_of(c.right)) \
+            if self.options.val_triggers else frozenset()
         self.lines.extend(interference_facts(self.happenings, watched))
 
     def landmarks(self) -> None:

@@ -235,7 +235,9 @@ class Simulation:
         """Fire the enabled events, in rounds, then start and stop processes.
         After a planned happening (its ``changes``), each event fired and each
         process started must not be one that VAL may or may not consider
-        (triggers.py)."""
+        (triggers.py), where the semantics is VAL's."""
+        if not self.semantics.val_triggers:
+            changes = None
         events = self.task.events
         while True:
             fired = [e for e in events if self.triggered(e.precondition)]
