@@ -1,19 +1,13 @@
 """`casplan check` end to end, through the command line."""
 import json
-import subprocess
-import sys
 
 import pytest
 
 from .corpus import BENCHMARKS
+from .helpers import casplan
 
 pytestmark = pytest.mark.shared
 
-
-
-def casplan(*args):
-    return subprocess.run([sys.executable, "-m", "casplan", *map(str, args)],
-                          capture_output=True, text=True)
 
 
 def test_check_summarises_the_car():

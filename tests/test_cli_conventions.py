@@ -2,8 +2,6 @@
 `plan DOMAIN PROBLEM PLANFILE`, -q, and the --json format against its JSON Schema
 (on the project's own tank fixture: no benchmark suite needed)."""
 import json
-import subprocess
-import sys
 from fractions import Fraction
 from importlib.metadata import version
 from pathlib import Path
@@ -13,14 +11,10 @@ import jsonschema
 import casplan
 from casplan.plan import decimal
 from casplan.result_json import SCHEMA_FILE
+from tests.helpers import casplan as casplan_run
 
 DATA = Path(__file__).parent / "data" / "tank"
 TANK = DATA / "domain.pddl", DATA / "problem.pddl"
-
-
-def casplan_run(*args):
-    return subprocess.run([sys.executable, "-m", "casplan", *map(str, args)],
-                          capture_output=True, text=True, timeout=120)
 
 
 def test_version_is_the_installed_one():

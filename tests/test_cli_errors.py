@@ -14,15 +14,11 @@ from casplan.pddl.reader import MAX_DEPTH, read_text
 from casplan.task import load_task
 from casplan.validate import read_plan
 from tests.corpus import BENCHMARKS
+from tests.helpers import casplan
 
 GENERATOR = BENCHMARKS / "generator-linear"
 DOMAIN, PROBLEM = GENERATOR / "domain.pddl", GENERATOR / "p01.pddl"
 PLAN = "0.0: (generate gen) [1000]\n990: (refuel gen tank1) [10]\n"
-
-
-def casplan(*args, **kw):
-    return subprocess.run([sys.executable, "-m", "casplan", *map(str, args)],
-                          capture_output=True, text=True, timeout=120, **kw)
 
 
 def refused(done, *words):

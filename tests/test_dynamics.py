@@ -6,26 +6,9 @@ import pytest
 from casplan.task.dynamics import closed_form, evaluate_poly, total_rates
 from casplan.task.expr import Fluent, Num, Op, evaluate, num
 
-from .test_ground import task_of
+from tests.helpers import integrate, task_of
 
 A, V, D, P, F = (Fluent(n) for n in ("a", "v", "d", "ptime", "fuel"))
-
-
-def integrate(rates, start, duration, steps=20000):
-    """Classic RK4, the reference the exact flows are compared with."""
-    names = list(start)
-    def deriv(x):
-        vals = dict(zip(names, x))
-        return [evaluate(rates[n], vals) if n in rates else 0.0 for n in names]
-    x = [float(start[n]) for n in names]
-    h = duration / steps
-    for _ in range(steps):
-        k1 = deriv(x)
-        k2 = deriv([xi + h / 2 * k for xi, k in zip(x, k1)])
-        k3 = deriv([xi + h / 2 * k for xi, k in zip(x, k2)])
-        k4 = deriv([xi + h * k for xi, k in zip(x, k3)])
-        x = [xi + h / 6 * (p + 2 * q + 2 * r + s) for xi, p, q, r, s in zip(x, k1, k2, k3, k4)]
-    return dict(zip(names, x))
 
 
 def check_against_integration(rates, start, duration):

@@ -7,35 +7,9 @@ import pytest
 from casplan.encode.facts import Options, encode
 from casplan.encode.program import single_shot
 from casplan.encode.symmetry import interchangeable
-from casplan.errors import UnsupportedError
-from casplan.task.expr import TRUE, And, Atom, Compare, Fluent, Not, num
-from casplan.task.model import (NO_EFFECT, Action, Assignment, DurationConstraint,
-                                DurativeAction, Effect, Event, Process, Rate, Task)
-
-FUEL = Fluent("fuellevel", ("gen",))
-TANKS = ("tank1", "tank2", "tank3")
-
-
-def generator_task(fuel=960, tanks=TANKS) -> Task:
-    """generator-linear by hand: generate (1000, fuel -1/t, over all fuel >= 0) and
-    refuel per tank (10, +2/t, at start available, over all fuel < capacity 1000)."""
-    generate = DurativeAction(
-        "generate gen", "generate", ("gen",), (DurationConstraint("=", num(1000)),),
-        TRUE, Compare(">=", FUEL, num(0)), TRUE, NO_EFFECT,
-        Effect(add=(Atom("generator-ran"),)), (Rate(FUEL, num(-1)),))
-    refuels = tuple(DurativeAction(
-        f"refuel gen {t}", "refuel", ("gen", t), (DurationConstraint("=", num(10)),),
-        Atom("available", (t,)), Compare("<", FUEL, num(1000)), TRUE,
-        Effect(add=(Atom("refueling", ("gen",)),), delete=(Atom("available", (t,)),)),
-        Effect(delete=(Atom("refueling", ("gen",)),)), (Rate(FUEL, num(2)),)) for t in tanks)
-    available = frozenset(Atom("available", (t,)) for t in tanks)
-    task = Task("generator", "hand", "-", "-", {"gen": "generator", **{t: "tank" for t in tanks}},
-                tuple(sorted(available | {Atom("generator-ran"), Atom("refueling", ("gen",))}, key=str)),
-                (FUEL,), available, {FUEL: Fraction(fuel)}, (), (generate, *refuels), (), (), (), (),
-                goal=Atom("generator-ran"))
-    task.fluent_class = {FUEL: "continuous"}
-    return task
-
+from casplan.task.expr import And, Atom, Compare, Fluent, Not, num
+from casplan.task.model import Action, Assignment, Effect, Event, Process, Rate, Task
+from tests.helpers import TANKS, first_answer, generator_task
 
 def car_task() -> Task:
     """The car: process moving (v' = a, d' = v), accelerate/decelerate, an event."""
@@ -98,31 +72,10 @@ def test_must_semantics_switch_where_the_validator_does():
     assert "lin(" in facts and "999999,10000)." in facts      # 99.9999
 
 
-def _solve_single_shot(text: str):
-    import clingo
-    from clingo import ast
-    from clingolpx import ClingoLPXTheory
-    theory = ClingoLPXTheory()
-    control = clingo.Control(["--warn=none"])
-    theory.register(control)
-    with ast.ProgramBuilder(control) as builder:
-        ast.parse_string(text, lambda stm: theory.rewrite_ast(stm, builder.add))
-    control.ground([("base", [])])
-    theory.prepare(control)
-    found = []
-
-    def on_model(model):
-        theory.on_model(model)
-        found.append(({str(s) for s in model.symbols(shown=True)},
-                      {str(k): Fraction(v.string) for k, v in theory.assignment(model.thread_id)}))
-    control.solve(on_model=on_model)
-    return found
-
-
 def test_the_printed_program_runs_in_clingo_lpx():
     encoding = encode(generator_task())
-    assert _solve_single_shot(single_shot(encoding, 2)) == []          # too few steps
-    [(atoms, values)] = _solve_single_shot(single_shot(encoding, 3))[:1]
+    assert first_answer(single_shot(encoding, 2)) == []          # too few steps
+    [(atoms, values)] = first_answer(single_shot(encoding, 3))[:1]
     assert "occurs(start(generate(gen)),0)" in atoms
     assert values["tend(2)"] - values["tend(0)"] == 1000 or values["tend(2)"] - values["tend(1)"] == 1000
 

@@ -13,8 +13,7 @@ from casplan.task import load_task
 from casplan.task.expr import Atom, Compare, Fluent, num
 from casplan.task.model import Assignment, Effect, Event
 from tests.corpus import BENCHMARKS
-from tests.test_encode_facts import generator_task
-from tests.test_planner_linear import assert_valid, solve
+from tests.helpers import assert_valid, generator_task, solve
 
 SLACK = Fraction(1, 10_000)
 X = Fluent("x")

@@ -1,21 +1,17 @@
-"""Non-linear change: closed-form flows, the Z3 theory and its nogoods, the
-expansion at instants inside a step, discretised flows; end-to-end runs on
-small instances of the non-linear benchmark folders, every plan checked again
-by casplan's validator from its printed text."""
+"""Non-linear change through the planner: closed-form flows, the Z3 theory and
+its nogoods, the expansion at instants inside a step, discretised flows;
+end-to-end runs on small instances of the non-linear benchmark folders, every
+plan checked again by casplan's validator from its printed text. (The solvers'
+own unit tests: test_solve_numeric.py, test_solve_z3check.py, test_solve_system.py.)"""
 import re
 
 import pytest
 
-from fractions import Fraction
-
 from casplan.encode.facts import Options, encode
-from casplan.solve import numeric, z3check
-from casplan.solve import polynomial as P
-from casplan.solve.system import EQ, GE, LE, System
 from casplan.planner import PlannerOptions, plan
 from casplan.task import load_task
 from tests.corpus import BENCHMARKS
-from tests.test_planner_linear import assert_valid, casplan, solve
+from tests.helpers import assert_valid, casplan, solve
 
 DIP_DOMAIN = """(define (domain dip)
 (:requirements :fluents :durative-actions :time :negative-preconditions)
@@ -132,43 +128,6 @@ def test_generator_with_a_rising_refuel_rate(problem):
     assert_valid(*solve("generator-nonlinear-rate", problem))
 
 
-def test_opposite_bounds_become_an_equality():
-    """t <= 50 and t >= 50 (a step pinned by a timed literal) eliminate t
-    exactly, with the reasons of both, so that no solver sees it."""
-    system = System()
-    system.add(P.linear({"t": Fraction(1)}, Fraction(-50)), LE, 1)
-    system.add(P.linear({"t": Fraction(1)}, Fraction(-50)), GE, 2)
-    system.add(P.add(P.mul(P.variable("t"), P.variable("u")), P.constant(-100)), EQ, 4)
-    residual = system.reduce()
-    assert residual.definitions["t"] == P.constant(50)
-    assert residual.definitions["u"] == P.constant(2) and residual.constraints == []
-
-
-def test_z3_core_of_a_system_with_duplicates():
-    """The same bound from two atoms is asked once, and the core names the
-    constraints that conflict, not the whole system."""
-    x, y = P.variable("x"), P.variable("y")
-    square = P.add(P.mul(x, x), P.constant(-4))                   # x^2 >= 4
-    constraints = [(square, GE, 1, None), (square, GE, 2, None),
-                   (P.add(x, P.constant(-1)), LE, 4, None),          # x <= 1
-                   (P.add(x, P.constant(1)), GE, 8, None),           # x >= -1
-                   (P.add(P.mul(y, y), P.constant(-1)), GE, 16, None)]
-    outcome, reasons = z3check.solve(constraints, 5000)
-    assert outcome == "unsat" and reasons & 12 == 12 and reasons & 16 == 0
-    assert bin(reasons & 3).count("1") == 1
-
-
-def test_numeric_solution_is_strictly_inside_its_bounds():
-    """Inequalities hold without any violation (a fuel level of -1e-10 at the
-    bottom of its curve is a root the validator finds); y = x^2 is computed
-    forward from x."""
-    x, y = P.variable("x"), P.variable("y")
-    constraints = [(P.add(y, P.mul(x, x), Fraction(-1)), EQ, 1, "y"),
-                   (P.add(y, P.constant(-2)), GE, 2, None), (P.add(y, P.constant(-3)), LE, 4, None)]
-    found = numeric.solve(constraints, {"x": Fraction(1)})
-    assert found is not None and 2 <= float(found["x"]) ** 2 <= 3
-
-
 @pytest.mark.shared
 def test_generator_events_with_ptime_initialised(tmp_path):
     """generator-events as SMTPlan+ reads it (ptime starts at 0): the tank
@@ -213,3 +172,13 @@ def test_stats_say_what_was_exact_and_what_the_theory_learned():
 @pytest.mark.slow
 def test_car_with_drag():
     assert_valid(*solve("car-nonlinear", "p01"))
+
+
+@pytest.mark.slow
+def test_planetary_lander_plans():
+    """10 steps: the supply crossing the demand, two nightfalls, a daybreak
+    and the six snap actions each end one (the margin this needs of the
+    numerical solver: test_solve_numeric.py)."""
+    task, result = solve("planetary-lander", "p01")
+    assert_valid(task, result)
+    assert result.steps == 10

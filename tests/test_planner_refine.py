@@ -10,7 +10,7 @@ from casplan.planner import extract
 from casplan.solve.lpx import IncrementalSolver
 from casplan.task.expr import Compare, num
 from casplan.validate.report import Report
-from tests.test_encode_facts import FUEL, generator_task
+from tests.helpers import FUEL, generator_task
 
 
 def first_answer(solver, horizon):

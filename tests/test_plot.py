@@ -2,8 +2,6 @@
 closed forms and against its trace), and `casplan plot` / `plan --plot` write
 the pictures; on the project's own fixtures, so that no benchmark suite is needed."""
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -13,17 +11,13 @@ from casplan.plot import timeline
 from casplan.task import load_task
 from casplan.task.expr import Fluent
 from casplan.validate import read_plan, validate
+from tests.helpers import casplan
 
 DATA = Path(__file__).parent / "data"
 TANK = DATA / "tank" / "domain.pddl", DATA / "tank" / "problem.pddl"
 TANK_PLAN = "0.000: (open-valve)\n2.000: (stir) [2.000]\n4.000: (close-valve)\n"
 DECAY = DATA / "transcendental" / "decay-domain.pddl", DATA / "transcendental" / "decay-problem.pddl"
 LEVEL = Fluent("level")
-
-
-def casplan(*args):
-    return subprocess.run([sys.executable, "-m", "casplan", *map(str, args)],
-                          capture_output=True, text=True, timeout=120)
 
 
 def test_tank_series_is_the_validators_trajectory():

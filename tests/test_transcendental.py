@@ -1,20 +1,16 @@
 """Rates with sin, cos and exp: their closed-form integrals where the argument
-changes linearly, calls that only the numerical solver evaluates, and plans
-on small hand-written domains, each checked again by the validator from the
-text that ``casplan plan`` printed."""
+changes linearly, and plans on small hand-written domains, each checked again
+by the validator from the text that ``casplan plan`` printed. (Calls that only
+the numerical solver evaluates: test_solve_numeric.py.)"""
 import math
 from pathlib import Path
 
 import pytest
 
-from casplan.solve import numeric
-from casplan.solve import polynomial as P
-from casplan.solve.system import EQ, GE, System
 from casplan.task.dynamics import TIME, antiderivative, closed_form
 from casplan.task.expr import Fluent, Op, evaluate, num
 from tests.corpus import BENCHMARKS
-from tests.test_dynamics import integrate
-from tests.test_planner_linear import assert_valid, casplan, solve
+from tests.helpers import assert_valid, casplan, integrate, solve
 
 DATA = Path(__file__).parent / "data" / "transcendental"
 THETA, RATE, V, X, CLOCK = (Fluent(n) for n in ("theta", "rate", "v", "x", "clock"))
@@ -48,22 +44,6 @@ def test_products_of_waves_have_no_closed_form_here():
     flows = closed_form({THETA: num(1)})
     assert antiderivative(Op("*", (Op("cos", (THETA,)), Op("cos", (THETA,)))), flows) is None
     assert antiderivative(Op("*", (THETA, Op("cos", (THETA,)))), flows) is None
-
-
-def test_numeric_solver_evaluates_calls():
-    """u = t; w = sin(u); w = 0.5 with t in [0, 1]: t = pi/6. A call is not
-    linear, so the residual never goes to the linear solver."""
-    system = System()
-    system.add(P.add(P.variable("u"), P.variable("t"), -1), EQ, 1, "u")
-    system.add(P.add(P.variable("w"), P.call("sin", "u"), -1), EQ, 2, "w")
-    system.add(P.add(P.variable("w"), P.constant("0.5"), -1), EQ, 4)
-    system.add(P.variable("t"), GE, 8)
-    system.add(P.add(P.constant(1), P.variable("t"), -1), GE, 16)
-    residual = system.reduce()
-    assert not residual.linear
-    found = numeric.solve(residual.constraints, {"t": 0})
-    assert float(found["t"]) == pytest.approx(math.pi / 6, abs=1e-8)
-    assert float(found["call(sin,u)"]) == pytest.approx(0.5, abs=1e-8)
 
 
 def plan_and_validate(tmp_path, name: str) -> list[str]:
