@@ -1,5 +1,4 @@
 """Grounding, simplification and fluent/linearity classification on the benchmark domains."""
-import time
 from fractions import Fraction
 
 import pytest
@@ -8,11 +7,8 @@ from casplan.task import load_task
 from casplan.task.analysis import summarize
 from casplan.task.expr import (Compare, Fluent, Num, Op, linear_form, linearity, num, simplify)
 
-from .corpus import BENCHMARKS, expected_failure, problem_pairs
-
-
-def task_of(folder, problem="p01.pddl", domain="domain.pddl"):
-    return load_task(BENCHMARKS / folder / domain, BENCHMARKS / folder / problem)
+from tests.corpus import expected_failure, problem_pairs
+from tests.helpers import task_of
 
 
 def rate_of(task, source_name, fluent_name):
@@ -108,8 +104,8 @@ def test_plan_step_for_a_pruned_action_is_grounded_on_demand():
 
 
 @pytest.mark.shared
-def test_every_benchmark_pair_grounds_within_a_minute():
-    start = time.perf_counter()
+def test_every_benchmark_pair_grounds():
+    """(How long that takes: bench/corpus_speed.py.)"""
     grounded = 0
     for domain, problem in problem_pairs():
         if expected_failure(domain, problem) is None:
@@ -117,7 +113,6 @@ def test_every_benchmark_pair_grounds_within_a_minute():
             assert task.goal is not None
             grounded += 1
     assert grounded > 600
-    assert time.perf_counter() - start < 60
 
 
 QUANTIFIED = """(define (domain q) (:requirements :typing :adl)

@@ -3,27 +3,17 @@ every plan is checked again with casplan's validator, from its printed text."""
 import json
 import re
 import shutil
-import subprocess
-import sys
+import time
 
 import pytest
 
-from casplan.planner import PlannerOptions, format_plan, plan
+from casplan.encode.facts import encode
+from casplan.planner import PlannerOptions, plan
+from casplan.solve.lpx import IncrementalSolver
 from casplan.task import load_task
-from casplan.validate import read_plan, validate
+from casplan.validate import validate
 from tests.corpus import BENCHMARKS, SCALED
-from tests.test_encode_facts import generator_task
-
-
-def solve(folder, problem, root=BENCHMARKS, **options):
-    task = load_task(root / folder / "domain.pddl", root / folder / f"{problem}.pddl")
-    return task, plan(task, PlannerOptions(**{"time_limit": 60, **options}))
-
-
-def assert_valid(task, result):
-    assert result.status == "plan", result.message
-    text = format_plan(result.plan)
-    assert validate(task, read_plan(text, task), 0.01).valid, text
+from tests.helpers import assert_valid, casplan, generator_task, solve
 
 
 @pytest.mark.parametrize("folder,problem", [
@@ -85,10 +75,10 @@ def test_folders_without_a_plan_under_val_semantics(folder):
 
 
 @pytest.mark.shared
-def test_explaining_no_plan_takes_no_longer_than_the_planning():
+def test_no_plan_at_the_default_bound_is_explained_within_the_planning_limit():
     """At the default bound of 40 steps, whether waiting would reach the goal is
-    a search of its own that took minutes on this problem, where planning took a
-    second: within a 60 s limit the answer is still "no plan", not a timeout."""
+    a search of its own, which could take far longer than the planning: it is
+    bounded by what the planning took, so the answer is "no plan", not a timeout."""
     task, result = solve("generator-linear-patty", "p01")
     assert result.status == "bound" and result.message == "no plan with at most 40 steps"
 
@@ -98,21 +88,16 @@ def test_scaled_generator_32_tanks():
     assert_valid(*solve("generator-linear", "p32", root=SCALED))
 
 
-def casplan(*args, **kw):
-    return subprocess.run([sys.executable, "-m", "casplan", *map(str, args)],
-                          capture_output=True, text=True, timeout=120, **kw)
-
-
 @pytest.mark.shared
-def test_no_plan_is_reported_quickly(tmp_path):
+def test_no_plan_within_the_default_bound(tmp_path):
     folder = BENCHMARKS / "generator-linear"
     problem = tmp_path / "p01.pddl"
     # a refuel adds 10 net over its 10 units of time, more than a capacity of 5 allows
     text = re.sub(r"\(capacity gen\)\s+1000", "(capacity gen) 5", (folder / "p01.pddl").read_text())
     assert "(capacity gen) 5" in text
     problem.write_text(text)
-    # the default bound, within a time limit far above the few seconds it takes:
-    # copies of `generate` may overlap, and each further copy widens the search
+    # the default bound, within a time limit far above what it takes (copies of
+    # `generate` may overlap, and each further copy widens the search)
     done = casplan("plan", folder / "domain.pddl", problem, "--time-limit", 60)
     assert done.returncode == 1
     assert "no plan with at most 40 steps" in done.stderr and done.stdout == ""
@@ -171,11 +156,13 @@ def test_the_python_api_refuses_options_that_plan_nothing(options):
 
 @pytest.mark.shared
 def test_time_limit_stops_grounding_a_large_horizon():
-    """clingo cannot stop inside a grounding, so the planner stops between steps:
-    utc2 p20 at 30 steps used to ground for minutes past a 0.5 s limit."""
-    import time
-    started = time.perf_counter()
+    """clingo cannot stop inside a grounding, so the solver stops between steps
+    once the deadline has passed (utc2 p20 at 30 steps grounds for minutes)."""
     task = load_task(BENCHMARKS / "utc2" / "domain.pddl", BENCHMARKS / "utc2" / "p20.pddl")
     result = plan(task, PlannerOptions(steps=30, time_limit=0.5))
     assert result.status == "timeout" and result.progress[-1].outcome == "timeout"
-    assert time.perf_counter() - started < 30
+    solver = IncrementalSolver(encode(generator_task()))
+    solver.extend(29, deadline=time.perf_counter())       # steps 0..29, past the deadline
+    assert solver.horizon == -1                          # not one of them grounded
+    solver.extend(2)
+    assert solver.horizon == 2

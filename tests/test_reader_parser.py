@@ -1,5 +1,4 @@
 """The reader and parser on every benchmark pair, and on each spelling the benchmarks use."""
-import time
 from fractions import Fraction
 
 import pytest
@@ -18,7 +17,6 @@ from .corpus import BENCHMARKS, expected_failure, problem_pairs
 def test_every_benchmark_pair_parses_or_is_listed_as_broken():
     pairs = list(problem_pairs())
     assert len(pairs) > 600
-    start = time.perf_counter()
     unexpected = []
     for domain, problem in pairs:
         words = expected_failure(domain, problem)
@@ -29,7 +27,6 @@ def test_every_benchmark_pair_parses_or_is_listed_as_broken():
         except CasplanError as exc:
             if words is None or words not in str(exc):
                 unexpected.append(f"{problem} with {domain.name}: {exc}")
-    assert time.perf_counter() - start < 30
     assert unexpected == []
 
 

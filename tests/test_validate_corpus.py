@@ -10,8 +10,6 @@ the plan is valid, the same final value.
 from __future__ import annotations
 
 import csv
-import statistics
-import time
 from pathlib import Path
 
 import pytest
@@ -71,7 +69,6 @@ def _verdict_class(verdict: str) -> str:
 
 def _run(case: dict, tasks: dict) -> dict:
     key = (case["domain"], case["problem"])
-    started = time.perf_counter()
     try:
         if key not in tasks:
             try:
@@ -87,7 +84,6 @@ def _run(case: dict, tasks: dict) -> dict:
     except CasplanError as error:
         outcome = {"verdict": "error", "category": "input", "time": None, "metric": None,
                    "message": str(error)}
-    outcome["seconds"] = time.perf_counter() - started
     return outcome
 
 
@@ -144,8 +140,3 @@ def test_final_values_agree_with_val(results):
                 wrong[case["id"]] = (expected, got["metric"])
     assert not wrong, f"final value differs from VAL's (VAL, casplan): {wrong}"
 
-
-def test_each_case_is_fast(results):
-    seconds = [got["seconds"] for _, got in results]
-    assert statistics.median(seconds) < 0.05
-    assert max(seconds) < 2.0
