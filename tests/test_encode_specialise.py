@@ -1,5 +1,7 @@
 """base.lp cut down to one task (casplan/encode/specialise.py): the statements
 left out could not have derived anything, so the ground program is the same."""
+from pathlib import Path
+
 import clingo
 import pytest
 from clingolpx import ClingoLPXTheory
@@ -10,7 +12,11 @@ from casplan.encode.names import Names
 from casplan.encode.specialise import defined_names, parts, specialised
 from casplan.task import load_task
 
-from .corpus import BENCHMARKS
+from tests.corpus import BENCHMARKS
+from tests.helpers import casplan, first_answer
+
+TANK = (Path(__file__).parent / "data" / "tank" / "domain.pddl",
+        Path(__file__).parent / "data" / "tank" / "problem.pddl")
 
 
 def test_statements_whose_bodies_need_a_name_without_facts_are_left_out():
@@ -115,3 +121,25 @@ def test_the_specialised_program_grounds_to_the_same_atoms(folder, problem, vari
                          if params == ("t",) and name not in ("step", "check")})
     full = _ground(base_program() + "\n#program base.\n" + encoding.facts, every_part, 3)
     assert _ground(encoding.program(), list(encoding.step_parts), 3) == full
+
+
+def test_casplan_encode_prints_what_the_planner_grounds():
+    """By default the program of Encoding.base (the statements that can apply
+    to the task), with --full all of base.lp; both run in clingo-lpx as they
+    are printed, with the same answer."""
+    task = load_task(*TANK)
+    encoding = encode(task)
+    printed = casplan("encode", *TANK, "--steps", 4)
+    full = casplan("encode", *TANK, "--steps", 4, "--full")
+    assert printed.returncode == full.returncode == 0, printed.stderr + full.stderr
+    assert f"{encoding.left_out} statements of base.lp are left out" in printed.stdout
+    assert "base.lp in full" in full.stdout
+    # the tank has no timed literals: their statements are left out, not in --full
+    assert "pending(K,0) :- til(K,_,_)." in full.stdout
+    assert "pending(K,0) :- til(K,_,_)." not in printed.stdout
+    assert printed.stdout.count("\n") < full.stdout.count("\n")
+    assert "% glossary" in printed.stdout.lower() and "inprogr(D,S,t)" in printed.stdout
+    [(shown, _)] = first_answer(printed.stdout)
+    [(shown_full, _)] = first_answer(full.stdout)
+    assert shown == shown_full and any(atom.startswith("occurs(") for atom in shown)
+    assert first_answer(casplan("encode", *TANK, "--steps", 3).stdout) == []     # too few steps

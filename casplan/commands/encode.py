@@ -1,6 +1,8 @@
 """Print the CASP encoding of a PDDL+ domain and problem for a number of steps:
 in the syntax of clingo-lpx (runnable as it is: `python -m clingolpx FILE`) or
-in the EZCSP syntax of the paper (cspdomain, cspvar, required)."""
+in the EZCSP syntax of the paper (cspdomain, cspvar, required). It is the
+program the planner grounds: base.lp without the statements that cannot apply
+to the task (casplan/encode/specialise.py), or with ``--full`` all of base.lp."""
 from __future__ import annotations
 
 from . import positive_int, positive_number
@@ -18,17 +20,21 @@ def configure(parser) -> None:
                         help="encoding variant")
     parser.add_argument("--tolerance", type=positive_number, default=0.01, metavar="T",
                         help="least separation of interfering happenings (default 0.01)")
+    parser.add_argument("--full", action="store_true",
+                        help="all of base.lp, not only the statements the planner grounds for this task")
 
 
 def run(args) -> int:
     from fractions import Fraction
 
-    from ..encode.facts import Options, encode
+    from ..encode.facts import Options, base_program, encode
     from ..planner import DEFAULT_VARIANT
     from ..task import load_task
     task = load_task(args.domain, args.problem)
     encoding = encode(task, Options(variant=args.encoding or DEFAULT_VARIANT,
                                     separation=Fraction(str(args.tolerance))))
+    if args.full:        # what the left-out statements add can never hold for this task
+        encoding.base, encoding.left_out = base_program(), 0
     if args.format == "ezcsp":
         from ..encode.ezcsp import ezcsp
         print(ezcsp(encoding, args.steps), end="")

@@ -1,11 +1,12 @@
 % casplan: the domain-independent part of the CASP encoding of a PDDL+ task
 % (Balduccini, Magazzeni, Maratea, Leblanc, "PDDL+ Planning via Constraint Answer
-% Set Programming", section 3). The task itself is given as facts (see
-% casplan/encode/facts.py); numeric constraints are clingo-lpx theory atoms
-% `&sum{ ... } <= K`, which hold whenever the body of their rule holds.
+% Set Programming", section 3). The task itself is given as facts (written by
+% casplan/encode/facts.py and the modules it calls); numeric constraints are
+% clingo-lpx theory atoms `&sum{ ... } <= K`, which hold whenever the body of
+% their rule holds.
 %
 % Steps. Step I is a state with a duration: it begins at tstart(I) and ends at
-% tend(I). Boolean fluents hold(F,I) are constant within it; a numeric fluent N
+% tend(I). Boolean fluents holds(F,I) are constant within it; a numeric fluent N
 % has the value v_initial(N,I) at its beginning and v_final(N,I) at its end.
 % Happenings (actions, snap actions of durative actions, events, timed initial
 % literals) occur at the end of a step; their effects hold from step I+1 on.
@@ -16,25 +17,176 @@
 % beginning of step I), `final` (its end, before the happenings) or `next` (after
 % the happenings, the beginning of step I+1).
 %
-% Program parts (multi-shot grounding): base = the task facts and step 0's start;
-% state(S) = what follows from the Boolean fluents of state S; step(T) = step T
-% and its happenings; check(T) = the goal and the end of the plan, switched on by
-% the external atom query(T) while T is the horizon. Parts of step T that only
-% some tasks need: processes(T) (processes and events), tils(T), estim(T),
-% heuristics(T) and symmetry(T). A statement costs grounding time at every step
-% even where it has no facts: the planner leaves out those whose body needs a
-% predicate the task has no facts for (casplan/encode/specialise.py).
-
-#program base.
+% Program parts, one section each below, in this order (multi-shot grounding:
+% the planner grounds base once, state(s) for each new state, step(t) and the
+% optional parts of step t for each new step, check(t) for each horizon, and
+% expansion(x,i) for each refinement):
+%   base            the task's facts, the state at time 0
+%   state(s)        what the Boolean fluents of state s enable
+%   step(t)         step t: its time, required conditions, durative actions,
+%                   invariants, happenings and their effects, continuous
+%                   change, and the rule that no step is empty
+%   processes(t)    processes and events (must semantics)     } optional: grounded
+%   tils(t)         timed initial literals                    } only where the task
+%   estim(t)        the estim variant's integer tracking      } has facts for
+%   heuristics(t)   clingo's domain heuristic (heur, eager)   } them
+%   symmetry(t)     symmetry breaking between interchangeable objects
+%   check(t)        the goal and the end of the plan, switched on by the
+%                   external atom query(t) while t is the horizon
+%   expansion(x,i)  refinement x: a checkpoint inside step i (paper, section 4)
+% A statement costs grounding time at every step even where it has no facts:
+% the planner grounds this program without the statements whose body needs a
+% predicate the task has no facts for (casplan/encode/specialise.py), and that
+% is what `casplan encode` prints (`casplan encode --full`: all of it).
+%
+% Glossary. Arguments: A an action, D a durative action, P a process, E an
+% event, H a happening (A, start(D), end(D), E, til(K)), S a source of
+% continuous change (D or P) or a start step, X a process or event (or a flow
+% context, or a refinement, where said), F an atom (Boolean fluent), N and M
+% numeric fluents, O an object, R a resource; C a condition, K a disjunct (or a
+% timed literal, or a number of copies), J a half-space of a numeric condition,
+% L a linear constraint, W a position; t, s, I step and state numbers; P/Q and
+% R/S rationals given as numerator and denominator.
+%
+% The task (facts):
+%   init(F)                  F holds initially
+%   numeric(N)               N is a numeric fluent
+%   init_value(N,P,Q)        N is P/Q initially
+%   uninitialised(N)         N has no initial value (undefined until assigned)
+%   action(A)                A is an instantaneous action
+%   durative(D)              D is a durative action (happenings start(D), end(D))
+%   overlaps(D)              copies of D may be in progress at once
+%                            (casplan/encode/overlap.py)
+%   max_copies(D,M)          at most M copies of D at once
+%   duration(D,L)            D's duration constraint: L over ?duration (the
+%                            time from its start to its end) and the fluents
+%                            of the state in which D started
+%   process(P), event(E)     P is a process, E an event
+%   refires(E)               firing E would start a cascade that fires it again
+%                            at once (casplan/encode/cascades.py)
+%   til(K,P,Q)               timed initial literal K happens at time P/Q
+%   pre(H,C)                 H requires C at the end of its step
+%   over_all(D,C)            C holds throughout while D is in progress
+%   invariant(C), goal(C)    C holds in every state; C holds at the end
+%   add(H,F), del(H,F)       H makes F true, false
+%   effect(H,N,X)            H sets N to the linear expression X of the fluents
+%                            before it: effect_const(X,R,S) (R/S) plus the sum
+%                            of effect_coef(X,M,P,Q) (P/Q times M)
+%   separation(P,Q)          least duration of a step with planned happenings
+%                            (VAL's tolerance: it then sees them as distinct)
+%   idle_tail                plans may end before the last step (idle steps)
+%   end_by_waiting           (external) the plan may end by waiting after its
+%                            last happening
+%   eager                    non-linear change: try happenings first
+% Conditions (casplan/encode/conditions.py):
+%   cond(C)                  C is a condition in disjunctive normal form
+%   disj(C,K)                K is one of C's disjuncts
+%   pos(C,K,F), neg(C,K,F)   disjunct K needs F true, false
+%   num(C,K,L)               disjunct K needs the linear constraint L
+%   lin(L,Op,R,S)            L is  sum{ coef(L,N,P,Q): P/Q*N } Op R/S, Op in
+%                            le, ge, eq
+%   coef(L,N,P,Q)            N's coefficient in L is P/Q
+%   must(X,C)                the Boolean part of process or event X's condition
+%                            is C (one disjunct, K = 1)
+%   numcond(X,J,L,Lc)        half-space J of X's numeric condition holds: as L
+%                            at the beginning of a step, as its closure Lc at
+%                            the end
+%   falsifier(X,J,L,Lc)      the same for its negation
+%   falsifier_exact(X,J,L)   its negation without the validator's slack
+% Continuous change (casplan/encode/flows.py):
+%   changes(S,N)             source S changes N while active
+%   rate(S,N,P,Q)            at the constant rate P/Q
+%   rate_scale(N,L)          every source of N has a constant rate, L times
+%                            each of them an integer
+%   lrate(S,N,L)             at a rate linear in tracked fluents (estim):
+%                            (lrate_const(S,N,C) + the sum of
+%                            lrate_coef(S,N,M,C) times val(M,t,V)) / L
+%   ratio(S,N,M,P,Q)         S's contribution to N is P/Q times that to M
+%   flow(S,N,X)              S's contribution to N is the integral along the
+%                            flows of context X (the non-linear theory,
+%                            casplan/solve/nonlinear.py), which applies where
+%                            the sources flow_in(X,S) are active, flow_out(X,S)
+%                            are not, flow_copies(X,S,K) with K copies
+% Happenings that interfere (casplan/encode/interference.py):
+%   mutex(H1,H2)             H1 and H2 never in one step
+%   side(R,H,a), side(R,H,b) H is on side a, b of resource R: no step has
+%                            happenings on both sides of a resource
+%   both(R,H)                H is on both sides of R: alone on R in its step
+% Variants and symmetry (casplan/encode/variants.py, symmetry.py):
+%   scale(N,D)               estim tracks N as the integer D*N, val(N,I,V) in
+%                            state I; set(H,N,V) and change(H,N,V) are H's
+%                            effect on it, test(L,N,Op,B) the comparison L of it
+%                            with the integer B
+%   landmark(H)              heur: every plan needs H
+%   precedes(O1,O2)          O1 and O2 are interchangeable; mentions(H,O): H
+%                            uses O
+% Refinements (casplan/encode/expansion.py):
+%   checkpoint(x,C,S,P,Q)    C holds at fraction P/Q of step i where source S
+%                            (or `invariant`) applies
+%   checkpoint_must(x,X,P,Q) there, X's numeric conditions as the must
+%                            semantics chose them in step i
+%
+% Derived (the answer; occurs/2, active/2, inflow/2 and ends/3 are shown):
+%   holds(F,I)               F is true in state I
+%   occurs(H,t)              H happens at the end of step t
+%   active(S,t)              S (a process, or a durative action in progress)
+%                            is active throughout step t
+%   inprogr(D,S,t)           the copy of D started at step S is in progress in
+%                            step t; open(D,S,t): still after step t; ends(D,S,t):
+%                            it ends at step t
+%   copies(S,t,K)            S is active in step t with K copies
+%   pending(K,t)             timed literal K has not happened before step t
+%   undefined(N,I)           N has no value in state I; assigned(N,t): an
+%                            effect of step t gives it one; written(N,t): an
+%                            effect of step t changes N
+%   enabled(X,s), blocked(X,s)  the Boolean part of X's condition holds, does
+%                            not hold, in state s
+%   require(C,W,t)           C is required at position W of step t;
+%                            chosen(C,K,W,t): by its disjunct K
+%   need(L,W,t)              the linear constraint L holds at position W of t
+%   at(W,t,I)                position W of step t is in state I
+%   var_at(W,t,N,V)          the theory variable V is N's value there
+%   is_false(X,J,t)          half-space J of X's condition is false throughout
+%                            step t, so X is not active (does not fire) there
+%   stopped(P,t)             P stopped by itself at the beginning of step t
+%   triggered(E,J,t)         E fires at the end of step t, its half-space J
+%                            having been false until then
+%   final_false(E,J,t)       after the last happening E stays off by half-space J
+%   zero(t)                  step t takes no time
+%   planned(t)               an action, snap action or timed literal in step t
+%   happened(t)              step t ends with a happening
+%   switched(t)              a process starts or stops at the beginning of t
+%   settled(t)               the plan may end after step t
+%   idle(t)                  step t is after the end of the plan
+%   deleted(F,t)             a happening of step t deletes F
+%   busy(R,a,t), busy(R,b,t) a happening of step t is on that side of R
+%   crowded(R,t)             several happenings of step t use R
+%   ab(N,t)                  an active source changes N in step t (abnormal: no
+%                            inertia)
+%   net_rate(N,t,K)          N's net rate in step t is K / rate_scale
+%   factor(S,N,t,K)          the numerator of S's lrate for N in step t
+%   inflow(X,t)              flow context X applies in step t
+%   used(O,t), used_by(O,t)  an object used in step t, by step t
+%   (expansion)              require_at, chosen_at, need_at, fraction, watched,
+%                            at_contrib, constant_rate, inflow_at: as above, at
+%                            the checkpoint of refinement x
+% Theory variables: tstart(t), tend(t); v_initial(N,t), v_final(N,t);
+% v(contrib(N,S),t), S's contribution to N over step t; v_at(N,x) and
+% v(contrib(N,S),at(x)) at a checkpoint.
+%
 % An equality on a single variable is written as two inequalities throughout:
-% clingo-lpx 1.3 can lose a bound that fixes a variable (=) on backtracking
-% when that variable has other bounds (measured: a wrong "no plan" on
-% generator-linear-enhsp, correct with the split form).
+% clingo-lpx (1.3) can lose a bound that fixes a variable (=) on backtracking
+% when that variable has other bounds, and so report no plan where there is one;
+% the two bounds are kept.
+
+% ================================================================== base
+#program base.
 #show occurs/2.
 #show active/2.
 #show inflow/2.
 #show ends/3.
 
+% the state at time 0
 holds(F,0) :- init(F).
 &sum{ v_initial(N,0) } <= P/Q :- init_value(N,P,Q).
 &sum{ v_initial(N,0) } >= P/Q :- init_value(N,P,Q).
@@ -50,8 +202,8 @@ undefined(N,0) :- uninitialised(N).
 #external end_by_waiting.
 
 
+% ================================================================== state(s)
 #program state(s).
-
 % The Boolean part of the condition of a process or event holds in state s
 % (such conditions are conjunctions: disjunct 1 only).
 enabled(X,s) :- must(X,C), not blocked(X,s).
@@ -61,8 +213,8 @@ blocked(X,s) :- must(X,C), neg(C,1,F), holds(F,s).
 blocked(X,s) :- numcond(X,_,L,_), coef(L,N,_,_), undefined(N,s).
 
 
+% ================================================================== step(t)
 #program step(t).
-
 % ------------------------------------------------------------------ time
 &sum{ tend(t); -tstart(t) } >= 0.
 &sum{ tstart(t); -tend(T0) } = 0 :- T0 = t-1, t > 0.
@@ -112,9 +264,9 @@ open(D,S,t) :- inprogr(D,S,t), not ends(D,S,t).
 active(D,t) :- inprogr(D,_,t).
 % copies(X,t,K): the source X (durative action or process) is active in step t
 % with K copies in progress, and its rates count K times; max_copies(D,M):
-% at most M at once (a non-linear context is needed for each number, and each
-% further copy widens the search: with no bound, proving that generator-linear
-% with a shrunk capacity has no plan within 40 steps took minutes, 3 s with 2)
+% at most M at once (each number of copies needs a non-linear context of its
+% own, and each further copy allowed widens the search, above all the search
+% that proves there is no plan)
 copies(X,t,1) :- active(X,t), not overlaps(X).
 copies(D,t,K) :- overlaps(D), active(D,t), K = #count{ S : inprogr(D,S,t) }.
 :- copies(D,t,K), max_copies(D,M), K > M.
@@ -126,50 +278,6 @@ require(C,final,t) :- inprogr(D,_,t), over_all(D,C).
 &sum{ tend(t); -tend(S); P/Q*v_final(N,S) : coef(L,N,P,Q) } >= R/W :- ends(D,S,t), duration(D,L), lin(L,ge,R,W).
 &sum{ tend(t); -tend(S); P/Q*v_final(N,S) : coef(L,N,P,Q) } =  R/W :- ends(D,S,t), duration(D,L), lin(L,eq,R,W).
 
-#program processes(t).
-% ------------------------------------------------------------------ processes and events
-% Must semantics: when the Boolean part of its condition holds, a process is
-% active throughout the step, or one of its numeric conditions J is false
-% throughout; an event fires at the end of the step, or one of its conditions
-% stays false. For linear change, true (false) at both ends of a step means true
-% (false) throughout. numcond(X,J,L,Lc): condition J holds, as L at the start
-% of a step and as its closure Lc at the end; falsifier(X,J,L,Lc): likewise for
-% its negation. (Their bounds are where the validator sees them switch.)
-1 { active(P,t) ; is_false(P,J,t) : falsifier(P,J,_,_) } 1 :- process(P), enabled(P,t).
-need(L,initial,t) :- active(P,t), process(P), numcond(P,_,L,_).
-need(Lc,final,t) :- active(P,t), process(P), numcond(P,_,_,Lc).
-need(L,initial,t) :- is_false(X,J,t), falsifier(X,J,L,_), not stopped(X,t).
-% The validator judges a condition exactly where it changes along a flow, and
-% with its slack at happenings: a process that stays off until the end of the
-% step needs its condition false exactly (falsifier_exact(P,J,L)) there, and
-% so at the start of a step that begins where the process stopped by itself
-% (stopped: no planned happening at that instant).
-stopped(P,t) :- process(P), active(P,T0), not active(P,t), not planned(T0), T0 = t-1.
-need(L,initial,t) :- is_false(P,J,t), stopped(P,t), falsifier_exact(P,J,L).
-need(L,final,t) :- is_false(P,J,t), process(P), falsifier_exact(P,J,L).
-
-1 { occurs(E,t) ; is_false(E,J,t) : falsifier(E,J,_,_) } 1 :- event(E), enabled(E,t).
-% an event that would start a cascade firing it again at once (casplan/encode/
-% cascades.py) makes the plan invalid
-:- occurs(E,t), refires(E).
-need(L,final,t) :- is_false(E,J,t), event(E), falsifier(E,J,L,_).
-need(Lc,final,t) :- occurs(E,t), event(E), numcond(E,_,_,Lc).
-% an event fires at the first instant its condition holds: either the step has
-% no duration (the happenings before made the condition true), or one of its
-% conditions is false until the end of the step
-1 { zero(t) ; triggered(E,J,t) : falsifier(E,J,_,_) } 1 :- occurs(E,t), event(E).
-need(L,initial,t) :- triggered(E,J,t), falsifier(E,J,L,_).
-need(Lc,final,t) :- triggered(E,J,t), falsifier(E,J,_,Lc).
-
-#program tils(t).
-% ------------------------------------------------------------------ timed initial literals
-{ occurs(til(K),t) } :- pending(K,t).
-pending(K,J) :- pending(K,t), not occurs(til(K),t), J = t+1.
-&sum{ tend(t) } <= P/Q :- occurs(til(K),t), til(K,P,Q).
-&sum{ tend(t) } >= P/Q :- occurs(til(K),t), til(K,P,Q).
-&sum{ tend(t) } <= P/Q :- pending(K,t), til(K,P,Q).
-
-#program step(t).
 % ------------------------------------------------------------------ invariants
 require(C,initial,t) :- invariant(C).
 require(C,final,t) :- invariant(C).
@@ -265,6 +373,55 @@ zero(t) :- idle(t).
 :- idle(t), occurs(_,t).
 settled(t) :- idle(t), settled(T0), T0 = t-1.
 
+
+% ================================================================== processes(t)
+#program processes(t).
+% ------------------------------------------------------------------ processes and events
+% Must semantics: when the Boolean part of its condition holds, a process is
+% active throughout the step, or one of its numeric conditions J is false
+% throughout; an event fires at the end of the step, or one of its conditions
+% stays false. For linear change, true (false) at both ends of a step means true
+% (false) throughout. numcond(X,J,L,Lc): condition J holds, as L at the start
+% of a step and as its closure Lc at the end; falsifier(X,J,L,Lc): likewise for
+% its negation. (Their bounds are where the validator sees them switch.)
+1 { active(P,t) ; is_false(P,J,t) : falsifier(P,J,_,_) } 1 :- process(P), enabled(P,t).
+need(L,initial,t) :- active(P,t), process(P), numcond(P,_,L,_).
+need(Lc,final,t) :- active(P,t), process(P), numcond(P,_,_,Lc).
+need(L,initial,t) :- is_false(X,J,t), falsifier(X,J,L,_), not stopped(X,t).
+% The validator judges a condition exactly where it changes along a flow, and
+% with its slack at happenings: a process that stays off until the end of the
+% step needs its condition false exactly (falsifier_exact(P,J,L)) there, and
+% so at the start of a step that begins where the process stopped by itself
+% (stopped: no planned happening at that instant).
+stopped(P,t) :- process(P), active(P,T0), not active(P,t), not planned(T0), T0 = t-1.
+need(L,initial,t) :- is_false(P,J,t), stopped(P,t), falsifier_exact(P,J,L).
+need(L,final,t) :- is_false(P,J,t), process(P), falsifier_exact(P,J,L).
+
+1 { occurs(E,t) ; is_false(E,J,t) : falsifier(E,J,_,_) } 1 :- event(E), enabled(E,t).
+% an event that would start a cascade firing it again at once (casplan/encode/
+% cascades.py) makes the plan invalid
+:- occurs(E,t), refires(E).
+need(L,final,t) :- is_false(E,J,t), event(E), falsifier(E,J,L,_).
+need(Lc,final,t) :- occurs(E,t), event(E), numcond(E,_,_,Lc).
+% an event fires at the first instant its condition holds: either the step has
+% no duration (the happenings before made the condition true), or one of its
+% conditions is false until the end of the step
+1 { zero(t) ; triggered(E,J,t) : falsifier(E,J,_,_) } 1 :- occurs(E,t), event(E).
+need(L,initial,t) :- triggered(E,J,t), falsifier(E,J,L,_).
+need(Lc,final,t) :- triggered(E,J,t), falsifier(E,J,_,Lc).
+
+
+% ================================================================== tils(t)
+#program tils(t).
+% ------------------------------------------------------------------ timed initial literals
+{ occurs(til(K),t) } :- pending(K,t).
+pending(K,J) :- pending(K,t), not occurs(til(K),t), J = t+1.
+&sum{ tend(t) } <= P/Q :- occurs(til(K),t), til(K,P,Q).
+&sum{ tend(t) } >= P/Q :- occurs(til(K),t), til(K,P,Q).
+&sum{ tend(t) } <= P/Q :- pending(K,t), til(K,P,Q).
+
+
+% ================================================================== estim(t)
 #program estim(t).
 % ------------------------------------------------------------------ estim
 % Variant estim: discrete fluents changed only by constant amounts are also
@@ -279,6 +436,7 @@ val(N,J,V+C) :- occurs(H,t), change(H,N,C), val(N,t,V), J = t+1.
 :- need(L,W,t), test(L,N,ge,B), at(W,t,I), val(N,I,V), V < B.
 :- need(L,W,t), test(L,N,eq,B), at(W,t,I), val(N,I,V), V != B.
 
+% ================================================================== heuristics(t)
 #program heuristics(t).
 % ------------------------------------------------------------------ heur
 % Variant heur (with clingo's domain heuristic): try first to start at step 0
@@ -296,6 +454,7 @@ val(N,J,V+C) :- occurs(H,t), change(H,N,C), val(N,t,V), J = t+1.
 #heuristic occurs(start(D),t) : overlaps(D), active(D,t), eager. [2,false]
 #heuristic occurs(A,t) : action(A), eager. [1,true]
 
+% ================================================================== symmetry(t)
 #program symmetry(t).
 % ------------------------------------------------------------------ symmetry
 % precedes(O1,O2): interchangeable objects; O2 is not used before O1 is.
@@ -305,6 +464,7 @@ used_by(O,t) :- used_by(O,T0), T0 = t-1.
 :- precedes(O1,O2), used(O2,t), not used_by(O1,t).
 
 
+% ================================================================== check(t)
 #program check(t).
 #external query(t).
 
@@ -318,6 +478,7 @@ require(C,next,t) :- query(t), invariant(C).
 need(L,next,t) :- final_false(E,J,t), falsifier(E,J,L,_).
 
 
+% ================================================================== expansion(x,i)
 #program expansion(x,i).
 % The validator found a condition false inside step i, at the instant
 % tstart(i) + P/Q * (tend(i) - tstart(i)): the fluents there become numeric

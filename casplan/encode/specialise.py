@@ -1,12 +1,12 @@
 """base.lp cut down to the statements that can apply to one task.
 
 clingo instantiates every statement of a program part at each ground call,
-whether or not its body can ever hold: about 9 microseconds a plain statement
-and 15-50 a theory atom statement, at every step, measured. A task without timed literals, events, numeric effects or
-non-linear flows has no facts for the statements about them; on
-generator-linear 77 to 81 of base.lp's 177 statements are such, and leaving
-them out takes 25-40% off the time to parse the program and ground three steps
-(p08: 18.8 -> 14.0 ms, p01: 14.8 -> 8.7 ms, best of 15 in one process).
+whether or not its body can ever hold, and a theory atom statement costs more
+than a plain one. A task without timed literals, events, numeric effects or
+non-linear flows has no facts for the statements about them: leaving those
+out saves their cost at every step, and changes nothing the program derives
+(tests/test_encode_specialise.py grounds both and compares). `casplan plan
+--stats` says how many are left out, and `casplan encode` prints what is kept.
 
 A statement is left out when a positive literal of its body (not one inside a
 conditional literal or an aggregate) uses a predicate name that no fact of the
