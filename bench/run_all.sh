@@ -29,8 +29,14 @@ read -r -a COVERAGE <<< "${COVERAGE_FOLDERS:-$(echo ../shared/benchmarks/*/)}"
 RESULTS=$OUT/RESULTS.md
 
 mkdir -p "$OUT"
-[ -f "$RESULTS" ] || printf '%s\n\n%s\n' '# casplan benchmark results' \
+[ -f "$RESULTS" ] || printf '%s\n\n%s\n%s\n\n%s\n' '# casplan benchmark results' \
+    '<!-- bench:begin commit -->' '<!-- bench:end commit -->' \
     'The sections between `bench:begin` and `bench:end` markers are written by `bench/run_all.sh` (see bench/README.md); do not edit them by hand.' > "$RESULTS"
+# the commit the sessions run (casplan/ as committed, or else said so), written
+# into the "commit" section at the end
+commit=$(git rev-parse --short HEAD)
+git diff --quiet HEAD -- casplan || commit="$commit with uncommitted changes to casplan/"
+day=$(date -u +%F)
 
 status=0
 bench() {   # NAME OPTIONS...: one session, its report spliced into RESULTS.md
@@ -42,5 +48,8 @@ started=$SECONDS
 bench paper-cumulative "${PAPER[@]}" --mode cumulative "$@"
 bench paper-fixed "${PAPER[@]}" --mode fixed --steps "$FIXED_STEPS" "$@"
 bench coverage "${COVERAGE[@]}" --brief --give-up "$GIVE_UP" --budget "$BUDGET"
+"$PYTHON" -c 'import sys; from pathlib import Path; from casplan.bench.report import splice
+splice(Path(sys.argv[1]), "commit", sys.argv[2])' "$RESULTS" \
+    "The generated sections below were run at casplan commit $commit ($day)."
 echo "bench/run_all.sh: $((SECONDS - started)) s; $RESULTS updated" >&2
 exit "$status"
