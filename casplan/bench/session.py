@@ -86,7 +86,8 @@ def casplan_planner(casplan_command: str, mode: str, steps: int | None,
 def compile_bytecode() -> None:
     """Compile casplan's modules now, so that no run pays for it: with
     PYTHONDONTWRITEBYTECODE set, or sources edited since, every process would
-    compile them again (20-50 ms each), which an installed casplan never does."""
+    compile them again, and its start-up would count in its time, which an
+    installed casplan never pays."""
     import compileall
     compileall.compile_dir(str(PACKAGE_ROOT / "casplan"), quiet=2)
 

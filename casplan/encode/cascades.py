@@ -7,9 +7,9 @@ or deletes and the fluents it assigns constants have known values (another
 event of the same round writing them would interfere with E, which is invalid
 too). When the condition of an event E2 reads only such values and holds on
 them, within the validator's slack, E2 fires next; a cycle of such events ends
-with one of them firing twice. Forbidding these events (baxter's angles, which
-the slack sends from 0 to 360 and back again) spares the search the cascades
-that cannot end.
+with one of them firing twice. Forbidding these events (such as a pair that
+wraps an angle from 0 to 360 and back again, each enabled at the other's value
+within the slack) spares the search the cascades that cannot end.
 """
 from __future__ import annotations
 

@@ -1,11 +1,12 @@
 """Which durative actions may run as several copies at once.
 
 PDDL+ lets a durative action start again while an earlier occurrence is still
-running (descent's two `thrust`s); each copy in progress then adds its own
-rates. The encoding counts copies only where that can happen: most durative
-actions exclude themselves, their start consuming a fact that only their own
-end gives back (generator-linear's `refuel` takes `(available ?t)`), and
-counting them would cost grounding time in every step for nothing.
+running (two thrusts of one engine at once); each copy in progress then adds
+its own rates. The encoding counts copies only where that can happen: most
+durative actions exclude themselves, their start deleting a fact that it needs
+and that only their own end adds back (a refuel that takes a tank's
+`available`), and counting them would cost grounding time in every step for
+nothing.
 """
 from __future__ import annotations
 

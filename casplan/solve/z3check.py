@@ -59,8 +59,8 @@ def _solve(constraints, timeout_ms: int):
 
 def _distinct(constraints):
     """Each constraint once (the same bound holds in every step of an action),
-    with its fewest reasons: nlsat took seconds, or gave up, on systems that
-    it decides in milliseconds without their duplicates."""
+    with its fewest reasons: duplicates can make nlsat give up on a system it
+    decides at once without them."""
     kept: dict[tuple, tuple] = {}
     for c in constraints:
         key = (frozenset(c[0].items()), c[1])
@@ -71,9 +71,10 @@ def _distinct(constraints):
 
 def _core(formulas, constraints, timeout_ms: int) -> int:
     """The reasons of an unsat core of a system known to be unsatisfiable, or
-    of all of it. The verdict comes without indicators first: with one per
-    constraint, nlsat gave up after seconds on systems of 4 variables that it
-    refutes in 10 ms without them, so the core gets a short budget of its own."""
+    of all of it. The verdict comes without indicators first: with one
+    indicator per constraint nlsat can give up on small systems that it
+    refutes quickly without them, so the core gets a short budget of its own
+    and falls back to all the reasons."""
     solver = z3.SolverFor("QF_NRA")
     solver.set("timeout", max(1, timeout_ms))
     for k, formula in enumerate(formulas):
