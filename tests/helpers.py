@@ -15,7 +15,7 @@ from clingolpx import ClingoLPXTheory
 
 from casplan.planner import PlannerOptions, format_plan, plan
 from casplan.task import load_task
-from casplan.task.expr import TRUE, Atom, Compare, Fluent, evaluate, num
+from casplan.expr import TRUE, Atom, Compare, Fluent, evaluate, num
 from casplan.task.model import (NO_EFFECT, DurationConstraint, DurativeAction, Effect, Rate,
                                 Task)
 from casplan.validate import read_plan, validate

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from casplan.task.dynamics import TIME, antiderivative, closed_form
-from casplan.task.expr import Fluent, Op, evaluate, num
+from casplan.expr import Fluent, Op, evaluate, num
 from tests.corpus import BENCHMARKS
 from tests.helpers import assert_valid, casplan, integrate, solve
 

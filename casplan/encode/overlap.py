@@ -10,7 +10,7 @@ nothing.
 """
 from __future__ import annotations
 
-from ..task.expr import Atom, Not, conjuncts
+from ..expr import Atom, Not, conjuncts
 from ..task.model import DurativeAction, Task
 
 
