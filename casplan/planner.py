@@ -295,7 +295,7 @@ class _Search:
         elif printed is not None:
             self.unprintable = (steps, printed.message)
         what = "rejected" if text is None else "has no room"
-        shown = printed or report
+        shown = report if printed is None else printed
         self.note(Progress(steps, f"{what}{' once printed' if printed else ''} "
                            f"({shown.category}: {shown.message})",
                            ground, solve_time, self.statistics()))
