@@ -13,11 +13,10 @@ import clingo
 from clingo import ast
 from clingolpx import ClingoLPXTheory
 
+from casplan.expr import TRUE, Atom, Compare, DurationConstraint, Fluent, evaluate, num
 from casplan.planner import PlannerOptions, format_plan, plan
 from casplan.task import load_task
-from casplan.expr import TRUE, Atom, Compare, Fluent, evaluate, num
-from casplan.task.model import (NO_EFFECT, DurationConstraint, DurativeAction, Effect, Rate,
-                                Task)
+from casplan.task.model import NO_EFFECT, DurativeAction, Effect, Rate, Task
 from casplan.validate import read_plan, validate
 from tests.corpus import BENCHMARKS
 

@@ -2,6 +2,8 @@
 `plan DOMAIN PROBLEM PLANFILE`, -q, and the --json format against its JSON Schema
 (on the project's own tank fixture: no benchmark suite needed)."""
 import json
+import subprocess
+import sys
 from fractions import Fraction
 from importlib.metadata import version
 from pathlib import Path
