@@ -125,11 +125,11 @@ class Domain:
     processes: list[ActionSchema] = field(default_factory=list)
     events: list[ActionSchema] = field(default_factory=list)
     constraints: list[ConstraintSchema] = field(default_factory=list)
-    # names the domain uses as constants without declaring them (chasing-cars'
-    # ``car5``); the parser makes every problem declare them as objects
+    # names the domain uses as constants without declaring them; the parser
+    # makes every problem declare them as objects
     undeclared_constants: dict[str, Position] = field(default_factory=dict)
-    # functions the domain uses without declaring them (linear-race's max_speed);
-    # every problem must initialise them
+    # functions the domain uses without declaring them; every problem must
+    # initialise them
     implicit_functions: dict[str, Position] = field(default_factory=dict)
 
 

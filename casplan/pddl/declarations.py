@@ -146,8 +146,8 @@ def signatures(section: SList | None, types: Mapping[str, str], warnings: Warnin
 
 def _merge_declaration(old: Parameters | None, new: Parameters, kind: str, name: str,
                        node: SList, warnings: Warnings) -> Parameters:
-    """Tolerated: a symbol declared twice with the same arity (hasp's ``bound_south``)
-    takes either type at each differing position."""
+    """Tolerated: a symbol declared twice with the same arity takes either type
+    at each differing position."""
     if old is None or old == new:
         return new
     if len(old) != len(new):

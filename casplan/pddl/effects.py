@@ -57,7 +57,7 @@ def _numeric_effect(symbols: Symbols, node: SList, op: str, env: Mapping[str, st
 
 
 def _implicit_rate(symbols: Symbols, node: SList, env: Mapping[str, str]) -> Expr:
-    """Tolerated: a process effect without ``#t`` (hasp's ``(increase (total-cost) c)``);
+    """Tolerated: a process effect without ``#t`` (``(increase (total-cost) c)``);
     a process acts all the time it runs, so the value can only be a rate."""
     symbols.warnings.once("implicit #t", f"process effect {found(node)} has no '#t': read as "
                           f"a rate, (* #t {node[2]})", node.where)

@@ -107,7 +107,7 @@ def read_condition(symbols: Symbols, node: Node, env: Mapping[str, str]) -> Cond
 
 def _never_declared(symbols: Symbols, node: Node) -> bool:
     """Tolerated in a problem: ``(not (p ...))`` for a predicate the domain does not
-    declare (descent-enhsp's ``(not (crashed))``) always holds."""
+    declare always holds."""
     if symbols.undeclared is not None or not isinstance(node, SList) or head_of(node) is None:
         return False
     sym = node[0]

@@ -48,7 +48,7 @@ def read_problem(doc: Document, domain: Domain) -> Problem:
 
 
 def _trailing_metric(trailing: Iterable[SList]) -> list[SList]:
-    """Tolerated: a ``(:metric ...)`` right after the define (descent p20) is read."""
+    """Tolerated: a ``(:metric ...)`` right after the define is read."""
     read = []
     for node in trailing:
         if head_of(node) == ":metric":
@@ -134,7 +134,7 @@ def _init_literal(node: Node, symbols: Symbols) -> AddEffect | DeleteEffect | Nu
 
 def _sole_objects(node: SList, symbols: Symbols) -> SList:
     """Tolerated: a fact written without its arguments where each parameter's
-    type has exactly one object (every zermelo problem's ``(ahead)``, with one
+    type has exactly one object (``(ahead)`` for ``(ahead ?s - ship)`` with one
     ship) names those objects; with a warning."""
     name = symbols.lookup("predicate", symbols.predicates, node[0]) if len(node) == 1 else None
     params = symbols.predicates.get(name, ()) if name else ()
@@ -153,9 +153,8 @@ def _sole_objects(node: SList, symbols: Symbols) -> SList:
 
 
 def _undeclared_in_init(kind: str, symbols: Symbols, node: Node) -> bool:
-    """Tolerated: a value of a function the domain never declares (ENHSP generators'
-    ``(uptime gen_1)``, linear-race's ``(final_distance)``) declares it for this
-    problem, whose goal may use it; facts of undeclared predicates cannot matter and
+    """Tolerated: a value of a function the domain never declares declares it for
+    this problem, whose goal may use it; facts of undeclared predicates cannot matter and
     are ignored. Both get a warning; a name that looks like a misspelling of a
     declared one is an error instead."""
     sym = node if isinstance(node, Sym) else (node[0] if len(node) else None)

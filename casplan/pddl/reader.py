@@ -16,6 +16,11 @@ from ..errors import CasplanError, warn
 from ..record import record
 
 
+def _where(node: "Node") -> str:
+    """``file:line:col`` of a symbol or list, as messages show it."""
+    return f"{node.file}:{node.line}:{node.col}"
+
+
 @record(frozen=True, slots=True)
 class Sym:
     """A symbol (name, variable, keyword or number) with its position."""
@@ -24,9 +29,7 @@ class Sym:
     line: int
     col: int
 
-    @property
-    def where(self) -> str:
-        return f"{self.file}:{self.line}:{self.col}"
+    where = property(_where)
 
     def __str__(self) -> str:
         return self.text
@@ -40,9 +43,7 @@ class SList:
     line: int
     col: int
 
-    @property
-    def where(self) -> str:
-        return f"{self.file}:{self.line}:{self.col}"
+    where = property(_where)
 
     def __len__(self) -> int:
         return len(self.items)

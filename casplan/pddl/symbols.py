@@ -33,7 +33,7 @@ class Symbols:
 
     def lookup(self, kind: str, table: Mapping[str, Parameters], sym: Sym) -> str | None:
         """The declared name ``sym`` means, or None. Tolerated: ``_`` for ``-`` and vice
-        versa when only one declared name fits (hvac ``air_flow``, hasp ``total-cost``)."""
+        versa when only one declared name fits (``air_flow`` for ``air-flow``)."""
         if sym.text in table:
             return sym.text
         key = sym.text.replace("_", "-")
@@ -66,8 +66,8 @@ class Symbols:
         return self._forward_constant(sym)
 
     def _forward_constant(self, sym: Sym) -> str:
-        """Tolerated: the domain names a problem object it does not declare
-        (chasing-cars' ``car5``); every problem must then declare it."""
+        """Tolerated: the domain names a problem object it does not declare;
+        every problem must then declare it."""
         self.warnings.once(f"constant {sym.text}", f"undeclared constant '{sym.text}' "
                            f"{declared(self.objects)}: the problem must declare it as an object", sym.where)
         self.undeclared.setdefault(sym.text, position(sym))
@@ -98,9 +98,9 @@ class Symbols:
         return Fluent(name, self._arguments("function", name, node, env, self.functions))
 
     def _function_name(self, node: SList, env: Mapping[str, str]) -> str:
-        """Tolerated: a domain may use a function it never declares (linear-race's
-        ``max_speed``, utc2's ``time``) when it is not a misspelling of a declared one;
-        it is declared from its first use, and every problem must initialise it."""
+        """Tolerated: a domain may use a function it never declares when it is not
+        a misspelling of a declared one; it is declared from its first use, and
+        every problem must initialise it."""
         sym = expect_sym(node[0], "a function name")
         if (self.implicit is None or self.lookup("function", self.functions, sym) is not None
             or typo_of(sym.text, self.functions)):

@@ -69,7 +69,7 @@ def head_of(node: SList) -> str | None:
 
 def expect_name(node: Node, expected: str) -> str:
     """A name: a symbol that is not a keyword, variable or number (names such as
-    convoys' ``03_chokepoint`` that start with a digit are accepted)."""
+    ``03_chokepoint`` that start with a digit are accepted)."""
     sym = expect_sym(node, expected)
     if sym.text[0] in ":?" or NUMBER.fullmatch(sym.text):
         raise error(f"expected {expected}, found {found(sym)}", sym)
