@@ -13,14 +13,10 @@ import jsonschema
 import casplan
 from casplan.plan import decimal
 from casplan.result_json import SCHEMA_FILE
+from tests.helpers import casplan as casplan_run
 
 DATA = Path(__file__).parent / "data" / "tank"
 TANK = DATA / "domain.pddl", DATA / "problem.pddl"
-
-
-def casplan_run(*args):
-    return subprocess.run([sys.executable, "-m", "casplan", *map(str, args)],
-                          capture_output=True, text=True, timeout=120)
 
 
 def test_version_is_the_installed_one():
