@@ -390,9 +390,10 @@ def _horizons(steps: list[int]) -> str:
 
 def _solver(encoding: Encoding, options: PlannerOptions):
     if options.solver == "ezcsp":
-        if encoding.flows.nonlinear:
+        if encoding.flows.nonlinear or encoding.conditions.derive.by_ident:
             raise UnsupportedError("the generate-and-test solver (--solver ezcsp) has linear "
-                                   "constraints only; this task has non-linear change")
+                                   "constraints only; this task has non-linear change or "
+                                   "non-linear expressions")
         from .solve.ezcsp import GenerateAndTest
         return GenerateAndTest(encoding)
     from .solve.lpx import IncrementalSolver

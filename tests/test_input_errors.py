@@ -242,9 +242,7 @@ def test_fact_without_arguments_names_the_only_objects_of_its_types(tmp_path, ca
 
 
 @pytest.mark.parametrize("folder, line, col, words", [
-    ("intercept", 53, 5, ["the comparison", "is not linear"]),                 # (:action tackle
-    ("drive", 22, 1, ["the effect (increase (traveltime car)", "is not linear"]),  # (:action drive
-    ("tanks-torricelli", 6, 1, ["the duration constraint", "is not linear"]),   # (:durative-action
+    ("automatic-transmission-at1", 121, 1, ["the rate", "other sources"]),     # (:process
 ])
 @pytest.mark.shared
 def test_unsupported_ground_construct_names_its_schema(folder, line, col, words):
@@ -264,8 +262,8 @@ def test_unsupported_goal_is_reported_in_the_problem(tmp_path):
     from casplan.encode.facts import encode
     from casplan.task import load_task
     problem = write(tmp_path, "p.pddl", PROBLEM.replace("(:goal (generator-ran))",
-                                                        "(:goal (> (* (fuel g) (fuel g)) 4))"))
+                                                        "(:goal (> (^ (fuel g) 1.5) 4))"))
     with pytest.raises(UnsupportedError) as info:
         encode(load_task(write(tmp_path, "d.pddl", DOMAIN), problem))
     assert info.value.location == problem
-    assert "is not linear" in info.value.message
+    assert "the power (^ (fuel g) 1.5)" in info.value.message

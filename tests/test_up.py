@@ -72,11 +72,12 @@ def test_no_plan_within_the_bound_is_not_a_proof():
 def test_what_the_kinds_cannot_say_is_unsupported_with_the_reason(tmp_path):
     domain = tmp_path / "domain.pddl"
     domain.write_text((TANK / "domain.pddl").read_text().replace(
-        "(>= (level) 8)", "(>= (* (level) (level)) 64)"))
+        ":precondition (not (open))", ":precondition (and (not (open)) " + " ".join(
+            f"(or (>= (level) {k}) (<= (level) -{k}))" for k in range(1, 8)) + ")"))
     problem, result = solve(domain, TANK / "problem.pddl")
     assert result.status == PlanGenerationResultStatus.UNSUPPORTED_PROBLEM
     message = result.log_messages[0].message
-    assert message.startswith("unified-planning's PDDL domain.pddl:") and "not linear" in message
+    assert message.startswith("unified-planning's PDDL domain.pddl:") and "too many disjuncts" in message
 
 
 def test_supported_kind_is_what_casplan_handles():

@@ -59,6 +59,7 @@ blocked(X,s) :- must(X,C), pos(C,1,F), not holds(F,s).
 blocked(X,s) :- must(X,C), neg(C,1,F), holds(F,s).
 % a condition that reads an undefined fluent does not trigger (as in VAL)
 blocked(X,s) :- numcond(X,_,L,_), coef(L,N,_,_), undefined(N,s).
+blocked(X,s) :- numcond(X,_,L,_), coef(L,A,_,_), reads(A,N), undefined(N,s).
 
 
 #program step(t).
@@ -80,6 +81,7 @@ at(initial,t,t).  at(final,t,t).  at(next,t,t+1).
 need(L,W,t) :- chosen(C,K,W,t), num(C,K,L).
 % a fluent the problem leaves undefined must be assigned before it is read
 :- need(L,W,t), coef(L,N,_,_), at(W,t,I), undefined(N,I).
+:- need(L,W,t), coef(L,A,_,_), reads(A,N), at(W,t,I), undefined(N,I).
 
 % A linear constraint lin(L,Op,R,S) is  sum{ P/Q*N : coef(L,N,P,Q) } Op R/S  over
 % the numeric variables of its position (var_at). The conditions of the sum's
@@ -88,6 +90,14 @@ need(L,W,t) :- chosen(C,K,W,t), num(C,K,L).
 var_at(initial,t,N,v_initial(N,t)) :- numeric(N).
 var_at(final,t,N,v_final(N,t)) :- numeric(N).
 var_at(next,t,N,v_initial(N,J)) :- numeric(N), J = t+1.
+% A derived value aux(K) (a non-linear expression, casplan/encode/derived.py)
+% has a variable at each position too; derive(A,X,t) asks the non-linear
+% theory to make X equal to its expression over the fluents of X's position
+% (t: the part that asks, as an atom is defined in one part only).
+var_at(initial,t,A,v_initial(A,t)) :- derived(A).
+var_at(final,t,A,v_final(A,t)) :- derived(A).
+var_at(next,t,A,v_initial(A,J)) :- derived(A), J = t+1.
+derive(A,X,t) :- need(L,W,t), coef(L,A,_,_), derived(A), var_at(W,t,A,X).
 &sum{ P/Q*X : coef(L,N,P,Q), var_at(W,t,N,X) } <= R/S :- need(L,W,t), lin(L,le,R,S).
 &sum{ P/Q*X : coef(L,N,P,Q), var_at(W,t,N,X) } >= R/S :- need(L,W,t), lin(L,ge,R,S).
 &sum{ P/Q*X : coef(L,N,P,Q), var_at(W,t,N,X) } <= R/S :- need(L,W,t), lin(L,eq,R,S).
@@ -125,6 +135,8 @@ require(C,final,t) :- inprogr(D,_,t), over_all(D,C).
 &sum{ tend(t); -tend(S); P/Q*v_final(N,S) : coef(L,N,P,Q) } <= R/W :- ends(D,S,t), duration(D,L), lin(L,le,R,W).
 &sum{ tend(t); -tend(S); P/Q*v_final(N,S) : coef(L,N,P,Q) } >= R/W :- ends(D,S,t), duration(D,L), lin(L,ge,R,W).
 &sum{ tend(t); -tend(S); P/Q*v_final(N,S) : coef(L,N,P,Q) } =  R/W :- ends(D,S,t), duration(D,L), lin(L,eq,R,W).
+derive(A,v_final(A,S),t) :- ends(D,S,t), duration(D,L), coef(L,A,_,_), derived(A).
+:- ends(D,S,t), duration(D,L), coef(L,A,_,_), reads(A,N), undefined(N,S).
 
 #program processes(t).
 % ------------------------------------------------------------------ processes and events
@@ -207,6 +219,11 @@ written(N,t) :- occurs(H,t), effect(H,N,X).
 undefined(N,J) :- undefined(N,t), not assigned(N,t), J = t+1.
 assigned(N,t) :- occurs(H,t), effect(H,N,X), not effect_coef(X,N,_,_).
 :- occurs(H,t), effect(H,_,X), effect_coef(X,N,_,_), undefined(N,t).
+:- occurs(H,t), effect(H,_,X), effect_coef(X,A,_,_), reads(A,N), undefined(N,t).
+derive(A,v_final(A,t),t) :- occurs(H,t), effect(H,_,X), effect_coef(X,A,_,_), derived(A).
+% ?duration in an at-end effect (elapsed(D): the duration of the copy of D
+% that ends in step t)
+&sum{ v_final(elapsed(D),t); -tend(t); tend(S) } = 0 :- ends(D,S,t), reads_elapsed(D).
 &sum{ v_initial(N,J); -v_final(N,t) } = 0 :- numeric(N), not written(N,t), J = t+1.
 &sum{ v_initial(N,J); -P/Q*v_final(M,t) : effect_coef(X,M,P,Q) } = R/S :-
     occurs(H,t), effect(H,N,X), effect_const(X,R,S), effect_coef(X,_,_,_), J = t+1.
@@ -339,7 +356,9 @@ fraction(x,P,Q) :- checkpoint(x,_,_,P,Q).
 fraction(x,P,Q) :- checkpoint_must(x,_,P,Q).
 % the value there: the start value plus each active source's contribution up
 % to there, P/Q of the whole for a rate constant within the step
-watched(N,x) :- need_at(L,x), coef(L,N,_,_).
+watched(N,x) :- need_at(L,x), coef(L,N,_,_), numeric(N).
+watched(N,x) :- need_at(L,x), coef(L,A,_,_), reads(A,N).
+derive(A,v_at(A,x),x) :- need_at(L,x), coef(L,A,_,_), derived(A).
 % (with only constant rates, the value moves linearly from v_initial to v_final)
 &sum{ v_at(N,x); -R/Q*v_initial(N,i); -P/Q*v_final(N,i) } = 0 :-
     watched(N,x), rate_scale(N,_), fraction(x,P,Q), R = Q-P.

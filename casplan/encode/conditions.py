@@ -23,6 +23,7 @@ from ..errors import UnsupportedError
 from ..record import record
 from ..task.expr import (NEGATED, And, Atom, Compare, Condition, Fluent, Not, Or, linear_form,
                          push_negation)
+from .derived import ELAPSED, Derived, DerivedValues
 from .names import Names, rational
 
 MAX_DISJUNCTS = 64
@@ -51,13 +52,17 @@ class Switch:
     false_exact: Linear
 
 
-def linear(cmp: Compare) -> tuple[dict[Fluent, Fraction], Fraction] | None:
+def linear(cmp: Compare, derive=None) -> tuple[dict[Fluent, Fraction], Fraction] | None:
     """``(coeffs, k)`` with ``cmp`` equivalent to ``coeffs . x  op  k``; None when
-    the comparison is constant; UnsupportedError when it is not linear."""
-    form = linear_form(cmp.difference())
+    the comparison is constant. A non-linear one is ``aux >= k`` (or another
+    op) for the derived value ``derive(expression, what)`` of its difference
+    (casplan/encode/derived.py); without ``derive``, UnsupportedError."""
+    difference = cmp.difference()
+    form = linear_form(difference)
     if form is None:
-        raise UnsupportedError(f"the comparison {cmp} is not linear; non-linear "
-                               "conditions are not supported by the linear encoding")
+        if derive is None:
+            raise UnsupportedError(f"the comparison {cmp} is not linear")
+        return {derive(difference, f"the comparison {cmp}"): Fraction(1)}, Fraction(0)
     coeffs, const = form
     if not coeffs:
         return None
@@ -71,9 +76,10 @@ def constant_truth(cmp: Compare) -> bool:
             ">": value > 0}[cmp.op]
 
 
-def requirement(cmp: Compare, margin: Fraction) -> Linear | bool:
-    """The exact linear constraint of a required comparison (or its constant truth)."""
-    form = linear(cmp)
+def requirement(cmp: Compare, margin: Fraction, derive=None) -> Linear | bool:
+    """The exact linear constraint of a required comparison (or its constant
+    truth); ``derive`` as for ``linear``."""
+    form = linear(cmp, derive)
     if form is None:
         return constant_truth(cmp)
     coeffs, k = form
@@ -93,10 +99,11 @@ def with_room(linear: Linear, room: Fraction) -> Linear | None:
     return Linear(linear.coeffs, linear.op, linear.bound + shift)
 
 
-def switches(cmp: Compare, slack: Fraction, margin: Fraction) -> list[Switch] | bool:
+def switches(cmp: Compare, slack: Fraction, margin: Fraction, derive=None) \
+        -> list[Switch] | bool:
     """The half-spaces of a process or event comparison, at the validator's
-    switching points (``=`` is two half-spaces)."""
-    form = linear(cmp)
+    switching points (``=`` is two half-spaces); ``derive`` as for ``linear``."""
+    form = linear(cmp, derive)
     if form is None:
         return constant_truth(cmp)
     coeffs, k = form
@@ -212,6 +219,7 @@ class ConditionFacts:
         self.conds: dict[Condition, int | None] = {}
         self.never: set[int] = set()          # conditions with no disjunct
         self.taken = 0                        # lines already handed out
+        self.derive = DerivedValues(self.fluent, self.lines)
 
     def take_new(self) -> list[str]:
         """The facts written since the last call."""
@@ -251,7 +259,11 @@ class ConditionFacts:
         op = {"le": "ge", "ge": "le"}.get(linear.op, linear.op) if coeff < 0 else linear.op
         return f"{self.fluent(fluent)},{op},{bound}"
 
-    def fluent(self, fluent: Fluent) -> str:
+    def fluent(self, fluent: Fluent | Derived) -> str:
+        if isinstance(fluent, Derived):
+            return str(fluent)
+        if fluent.name == ELAPSED:
+            return f"elapsed({fluent.args[0]})"
         return self.names.term(fluent.name, fluent.args)
 
     def atom(self, atom: Atom) -> str:
@@ -267,7 +279,7 @@ class ConditionFacts:
             kept = []
             for lit in literals:
                 if isinstance(lit, Compare):
-                    req = requirement(lit, self.margin)
+                    req = requirement(lit, self.margin, self.derive)
                     if req is False:
                         break
                     if req is not True:
@@ -313,7 +325,7 @@ class ConditionFacts:
         halves: list[Switch] = []
         for lit in literals:
             if isinstance(lit, Compare):
-                found = switches(lit, self.slack, self.margin)
+                found = switches(lit, self.slack, self.margin, self.derive)
                 if found is False:
                     return False
                 if found is not True:

@@ -13,10 +13,11 @@ from math import lcm
 
 from ..errors import UnsupportedError
 from ..record import field, record
-from ..task.expr import Fluent, comparisons_of, fluents_of, linear_form, uses_duration
+from ..task.expr import Fluent, Op, comparisons_of, fluents_of, linear_form, uses_duration
 from ..task.model import DurativeAction, Effect, Task
 from .cascades import refiring
 from .conditions import ConditionFacts, Linear
+from .derived import ELAPSED, substitute_duration
 from .flows import MAX_COPIES, FlowModel, encode_flows
 from .interference import interference_facts
 from .names import INT_LIMIT, Names, rational
@@ -295,7 +296,8 @@ class _FactWriter:
             raise UnsupportedError(f"the duration constraint {dc} refers to ?duration")
         form = linear_form(dc.value)
         if form is None:
-            raise UnsupportedError(f"the duration constraint {dc} is not linear")
+            form = {self.conds.derive(dc.value, f"the duration constraint {dc}"): Fraction(1)}, \
+                Fraction(0)
         coeffs, const = form
         margin = self.options.margin
         op, bound = {"<": ("le", const - margin), "<=": ("le", const), "=": ("eq", const),
@@ -308,7 +310,7 @@ class _FactWriter:
         out.extend(f"add({term},{self.conds.atom(a)})." for a in effect.add)
         out.extend(f"del({term},{self.conds.atom(a)})." for a in effect.delete)
         for assignment in effect.numeric:
-            coeffs, const = self.assignment(assignment)
+            coeffs, const = self.assignment(assignment, term)
             x = self.effects = self.effects + 1
             out.append(f"effect({term},{self.conds.fluent(assignment.fluent)},{x}).")
             out.append(f"effect_const({x},{rational(const)}).")
@@ -321,14 +323,17 @@ class _FactWriter:
                 out.append(f"{kind}({term},{self.conds.fluent(assignment.fluent)},"
                            f"{-amount if assignment.op == 'decrease' else amount}).")
 
-    @staticmethod
-    def assignment(a) -> tuple[dict[Fluent, Fraction], Fraction]:
-        """The new value of ``a.fluent`` as a linear form over the old state."""
-        if uses_duration(a.value):
-            raise UnsupportedError(f"the effect {a} refers to ?duration")
-        form = linear_form(a.value)
+    def assignment(self, a, term: str) -> tuple[dict, Fraction]:
+        """The new value of ``a.fluent`` as a linear form over the old state: over
+        its fluents, the derived value of a non-linear expression
+        (casplan/encode/derived.py) and, in an at-end effect of durative action
+        D, D's duration ``elapsed(D)``."""
+        value = a.value
+        if uses_duration(value):
+            value = self.elapsed(a, term)
+        form = linear_form(value)
         if form is None:
-            raise UnsupportedError(f"the effect {a} is not linear")
+            form = {self.conds.derive(value, f"the effect {a}"): Fraction(1)}, Fraction(0)
         coeffs, const = dict(form[0]), form[1]
         if a.op in ("increase", "decrease"):
             sign = 1 if a.op == "increase" else -1
@@ -336,11 +341,28 @@ class _FactWriter:
             const = sign * const
             coeffs[a.fluent] = coeffs.get(a.fluent, Fraction(0)) + 1
         elif a.op in ("scale-up", "scale-down"):
-            if coeffs or (a.op == "scale-down" and const == 0):
-                raise UnsupportedError(f"the effect {a} is not linear")
+            if coeffs:
+                scaled = Op("*" if a.op == "scale-up" else "/", (a.fluent, value))
+                return {self.conds.derive(scaled, f"the effect {a}"): Fraction(1)}, Fraction(0)
+            if a.op == "scale-down" and const == 0:
+                raise UnsupportedError(f"the effect {a} divides by 0")
             coeffs = {a.fluent: const if a.op == "scale-up" else 1 / const}
             const = Fraction(0)
         return {f: c for f, c in coeffs.items() if c != 0}, const
+
+    def elapsed(self, a, term: str):
+        """``a.value`` with ``?duration`` as the fluent-like ``elapsed(D)`` of the
+        durative action D whose at-end effect it is (linear in it only)."""
+        if not term.startswith("end("):
+            raise UnsupportedError(f"the effect {a} refers to ?duration; only at-end effects of "
+                                   "durative actions may")
+        durative = term[4:-1]
+        value = substitute_duration(a.value, Fluent(ELAPSED, (durative,)))
+        if linear_form(value) is None:
+            raise UnsupportedError(f"the effect {a} is not linear in ?duration; at-end effects "
+                                   "may use ?duration linearly")
+        self.lines.append(f"reads_elapsed({durative}).")
+        return value
 
     def symmetry(self, mentions: dict[str, tuple[str, ...]]) -> bool:
         """Facts ordering interchangeable objects; whether there are any."""

@@ -43,12 +43,13 @@ class IncrementalSolver:
         self.theory = ClingoLPXTheory()
         self.theory.register(self.control)
         self.nonlinear = self.approximation = None
-        if encoding.flows.nonlinear:
+        derived = encoding.conditions.derive.by_ident
+        if encoding.flows.nonlinear or derived:
             from .nonlinear import NonlinearTheory
             if encoding.flows.approximate:
                 from .approximate import Approximation
                 self.approximation = Approximation(encoding.flows)
-            self.nonlinear = NonlinearTheory(encoding.flows, self.approximation)
+            self.nonlinear = NonlinearTheory(encoding.flows, self.approximation, derived)
             self.control.register_propagator(self.nonlinear)
         started = time.perf_counter()
         # clingo-lpx's AST rewriting leaves these programs as they are (and, run

@@ -29,6 +29,7 @@ from ..encode.flows import FlowModel
 from ..encode.names import integer
 from . import polynomial as P
 from .polynomial import Poly
+from .derived import constraints
 from .system import EQ, Residual, System, all_reasons
 from ..record import record
 
@@ -50,13 +51,18 @@ class _Linear:
 class NonlinearTheory:
     """A clingo propagator for the polynomial constraints of a task."""
 
-    def __init__(self, flows: FlowModel, approximation=None):
+    def __init__(self, flows: FlowModel, approximation=None, derived: dict | None = None):
         self.flows = flows
+        # derived values (casplan/encode/derived.py) by ident, shared with the
+        # encoding, which a refinement may extend
+        self.derived = {} if derived is None else derived
         self.approximation = approximation      # constraints of discretised contexts
         self.linear: list[_Linear] = []
         self.literals: dict[int, None] = {}     # the distinct literals of ``linear``
         # inflow / inflow_at atoms: literal, symbol, whether their context is exact
         self.flow_atoms: list[tuple[int, clingo.Symbol, bool]] = []
+        # derive atoms: literal, symbol, whether the value is exact (no sin, ...)
+        self.derive_atoms: list[tuple[int, clingo.Symbol, bool]] = []
         self.cache: dict = {}
         # per solver thread: the solution of its last accepted check, or None
         self.solutions: dict[int, dict[str, Fraction] | None] = {}
@@ -89,12 +95,19 @@ class NonlinearTheory:
                     self._known.add(sym)
                     exact = self.flows.contexts[sym.arguments[0].number].exact
                     self.flow_atoms.append((init.solver_literal(sa.literal), sym, exact))
+        for sa in init.symbolic_atoms.by_signature("derive", 3):
+            sym = sa.symbol
+            if sym not in self._known:
+                self._known.add(sym)
+                exact = not self.derived[sym.arguments[0].arguments[0].number].numeric
+                self.derive_atoms.append((init.solver_literal(sa.literal), sym, exact))
 
     def check(self, control: clingo.PropagateControl) -> None:
         true = control.assignment.is_true
         flows = [f for f in self.flow_atoms if true(f[0])]
+        derives = [d for d in self.derive_atoms if true(d[0])]
         thread = control.thread_id
-        if not flows:
+        if not flows and not derives:
             self.solutions[thread] = None
             return
         started = time.perf_counter()
@@ -113,6 +126,12 @@ class NonlinearTheory:
                 reasons.append(reason)
         for lit, sym, exact in flows:
             for poly, op, defines in self._flow(sym, exact):
+                system.add(poly, op, 1 << len(reasons), defines)
+            if not exact:
+                approximate |= 1 << len(reasons)
+            reasons.append([lit])
+        for lit, sym, exact in derives:
+            for poly, op, defines in self._derive(sym):
                 system.add(poly, op, 1 << len(reasons), defines)
             if not exact:
                 approximate |= 1 << len(reasons)
@@ -157,7 +176,7 @@ class NonlinearTheory:
         # next expansion only moves the dip (generator-nonlinear-rate p09: 63
         # expansions with 1e-6, 7 with 1e-3); where there is less room, Z3's
         # model on the bound is kept
-        margin = self.approximation.margin if approximate else 1e-3
+        margin = self.approximation.margin if approximate and self.approximation else 1e-3
         found = numeric(residual.constraints, start, margin)
         if found is not None:
             return None, True, residual.values(found)
@@ -220,6 +239,14 @@ class NonlinearTheory:
         else:
             found = self.approximation(ctx, target, duration, start, str(at))
         self.cache[key] = found
+        return found
+
+    def _derive(self, sym: clingo.Symbol) -> list[tuple[Poly, str, str | None]]:
+        """The constraints of ``derive(aux(K),X,T)``: X is derived value K."""
+        found = self.cache.get(sym)
+        if found is None:
+            derived = self.derived[sym.arguments[0].arguments[0].number]
+            found = self.cache[sym] = constraints(derived, sym.arguments[1])
         return found
 
     def statistics(self) -> dict:
