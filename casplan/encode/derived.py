@@ -18,7 +18,7 @@ from fractions import Fraction
 
 from ..errors import UnsupportedError
 from ..record import record
-from ..task.expr import DurationVar, Expr, Fluent, Num, Op, fluents_of
+from ..expr import DurationVar, Expr, Fluent, Num, Op, fluents_of
 
 # the operators a derived value can state (casplan/solve/derived.py)
 POLYNOMIAL = ("+", "-", "neg", "*")
