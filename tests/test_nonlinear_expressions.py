@@ -76,3 +76,27 @@ def test_benchmarks_refused_before_plan_and_validate(tmp_path, folder, problem):
     assert done.returncode == 0, done.stderr
     checked = casplan("validate", domain, task, out)
     assert checked.returncode == 0 and "Plan valid" in checked.stdout, checked.stdout
+
+
+def test_check_lists_every_refused_construct_at_its_place(tmp_path):
+    """Three constructs the encoding refuses, in two actions and the goal: all
+    three are errors of ``casplan check`` at once (exit status 2)."""
+    domain = tmp_path / "domain.pddl"
+    domain.write_text((DATA / "pour-domain.pddl").read_text().replace(
+        "(at start (done))", "(at start (done)) (at start (increase (level) ?duration))")
+        .replace("(:durative-action pour", """(:action tilt
+    :parameters ()
+    :precondition (>= (^ (level) 1.5) 2)
+    :effect (done))
+  (:durative-action pour"""))
+    problem = tmp_path / "problem.pddl"
+    problem.write_text((DATA / "pour-problem.pddl").read_text().replace(
+        "(>= (total) 8.5)", "(>= (^ (total) 0.25) 8.5)"))
+    done = casplan("check", domain, problem)
+    assert done.returncode == 2
+    errors = [line for line in done.stderr.splitlines() if ": error: " in line]
+    assert len(errors) == 3, done.stderr
+    assert errors[0].startswith(f"{domain}:8:3: error: the comparison") and "1.5" in errors[0]
+    assert errors[1].startswith(f"{domain}:12:3: error: the effect (increase (level) ?duration)")
+    assert "only at-end effects" in errors[1]
+    assert errors[2].startswith(f"{problem}: error: the comparison") and "0.25" in errors[2]

@@ -1,8 +1,11 @@
 """Read and ground a PDDL+ domain and problem and summarise the ground task:
-objects, ground operators, fluents by class, and the features a planner must handle."""
+objects, ground operators, fluents by class, and the features a planner must
+handle; then every construct the encoding refuses, each as an error at its
+place (exit status 2 when there is any)."""
 from __future__ import annotations
 
 import json
+import sys
 import time
 
 HELP = "read and ground DOMAIN and PROBLEM and summarise the task"
@@ -26,7 +29,7 @@ def run(args) -> int:
         data = {"domain": task.domain_name, "problem": task.problem_name, **as_dict(summary),
                 "seconds": round(seconds, 4)}
         print(json.dumps(data, indent=2))
-        return 0
+        return _refusals(task)
     s = summary
     lines = [
         f"domain {task.domain_name}, problem {task.problem_name}: grounded in {seconds:.3f} s",
@@ -45,4 +48,13 @@ def run(args) -> int:
         "features           " + (", ".join(s.features) or "none"),
     ]
     print("\n".join(lines))
-    return 0
+    return _refusals(task)
+
+
+def _refusals(task) -> int:
+    """Print what the encoding refuses (stderr); the exit status."""
+    from ..encode.refusals import refusals
+    found = refusals(task)
+    for error in found:
+        print(error, file=sys.stderr)
+    return 2 if found else 0

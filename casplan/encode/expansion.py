@@ -138,7 +138,7 @@ def _requirement(encoding: Encoding, report) -> Linear | None:
             or not isinstance(cond, Compare):
         return None
     try:
-        linear = requirement(cond, encoding.options.margin)
+        linear = requirement(cond, encoding.options.margin, encoding.conditions.derive)
     except UnsupportedError:
         return None
     return linear if isinstance(linear, Linear) and linear in encoding.conditions.lins else None

@@ -226,8 +226,11 @@ def _contexts(model: FlowModel, term: str, fluent: Fluent, rate: Expr,
     others = sorted({s for f in closure for s in drivers.get(f, ())} - {term})
     if len(others) > MAX_CONTEXT_SOURCES:
         raise UnsupportedError(f"the rate {rate} of ({term}) on {fluent} depends on "
-                               f"{len(others)} other sources; at most {MAX_CONTEXT_SOURCES} "
-                               "are supported", source=term)
+                               f"{len(others)} other sources (each set of them that may be "
+                               f"active is a flow of its own); at most {MAX_CONTEXT_SOURCES} "
+                               "are supported: the fluents a rate reads may be changed by at "
+                               f"most {MAX_CONTEXT_SOURCES} other processes or durative "
+                               "actions", source=term)
     found = []
     for size in range(len(others) + 1):
         for present in combinations(others, size):
