@@ -58,6 +58,15 @@ def test_event_condition_crossed_inside_a_step_needs_the_nonlinear_effect(tmp_pa
     assert jump < go
 
 
+def test_invariant_false_inside_a_step_gets_a_checkpoint(tmp_path):
+    """invariant: x^2 >= 1 holds at both ends of the drive from -3 and fails
+    inside it: the validator says where, and the plan jumps first."""
+    text, progress = plan_and_validate(tmp_path, "invariant")
+    assert "rejected (invariant: the global invariant (>= (* (x) (x)) 1)" in progress
+    (jump,), (go,) = times(text, "jump"), times(text, "go")
+    assert jump < go
+
+
 def test_nonlinear_duration_bound_and_duration_in_an_effect(tmp_path):
     """pour: at most level^2/4 = 9 long, and total += ?duration must reach 8.5."""
     text, _ = plan_and_validate(tmp_path, "pour")
@@ -68,7 +77,7 @@ def test_nonlinear_duration_bound_and_duration_in_an_effect(tmp_path):
 @pytest.mark.shared
 @pytest.mark.parametrize("folder, problem", [("intercept", "p01"), ("drive", "p01"),
                                              ("tanks-torricelli", "p01")])
-def test_benchmarks_refused_before_plan_and_validate(tmp_path, folder, problem):
+def test_benchmarks_once_refused_plan_and_validate(tmp_path, folder, problem):
     from tests.corpus import BENCHMARKS
     domain, task = BENCHMARKS / folder / "domain.pddl", BENCHMARKS / folder / f"{problem}.pddl"
     out = tmp_path / "plan.txt"
