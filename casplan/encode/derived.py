@@ -8,9 +8,9 @@ its happenings, a checkpoint inside it) base.lp switches on
 ``derive(aux(K),X,T)`` for the variable X of that position. The non-linear
 theory (casplan/solve/nonlinear.py, casplan/solve/derived.py) then requires X
 to equal the expression over the fluents of the same position: a polynomial
-exactly, a division or square root through an auxiliary variable of its own
-(w*b = a; w^2 = a, w >= 0; w^2 = a^2, w >= 0 for abs), so that Z3 decides those as well; sin, cos, exp
-and log numerically (the plan is validated anyway).
+exactly, a division, square root or absolute value through an auxiliary
+variable of its own, so that Z3 decides those as well; sin, cos, exp and log
+numerically (the plan is validated anyway).
 """
 from __future__ import annotations
 
@@ -89,7 +89,6 @@ class DerivedValues:
         self.lines.append(f"derived({found}).")
         self.lines.extend(f"reads({found},{term})." for _, term in found.terms)
         return found
-
 
 
 # The fluent-like name of a durative action's duration in its at-end effects

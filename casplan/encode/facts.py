@@ -352,17 +352,13 @@ class _FactWriter:
 
     def elapsed(self, a, term: str):
         """``a.value`` with ``?duration`` as the fluent-like ``elapsed(D)`` of the
-        durative action D whose at-end effect it is (linear in it only)."""
+        durative action D whose at-end effect it is."""
         if not term.startswith("end("):
             raise UnsupportedError(f"the effect {a} refers to ?duration; only at-end effects of "
                                    "durative actions may")
         durative = term[4:-1]
-        value = substitute_duration(a.value, Fluent(ELAPSED, (durative,)))
-        if linear_form(value) is None:
-            raise UnsupportedError(f"the effect {a} is not linear in ?duration; at-end effects "
-                                   "may use ?duration linearly")
         self.lines.append(f"reads_elapsed({durative}).")
-        return value
+        return substitute_duration(a.value, Fluent(ELAPSED, (durative,)))
 
     def symmetry(self, mentions: dict[str, tuple[str, ...]]) -> bool:
         """Facts ordering interchangeable objects; whether there are any."""

@@ -46,5 +46,7 @@ def constraints(derived: Derived, position: clingo.Symbol) -> list[tuple[Poly, s
 
     values = {f: P.variable(name(term)) for f, term in derived.terms}
     value = P.of_expr(derived.expr, values, auxiliary)
-    out.append((P.add(P.variable(target), value, Fraction(-1)), EQ, target))
+    # the value itself may be substituted away (unlike an auxiliary, whose
+    # equation is not solved for it)
+    out.append((P.add(P.variable(target), value, Fraction(-1)), EQ, None))
     return out
