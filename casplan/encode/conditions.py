@@ -148,7 +148,8 @@ def dnf(cond: Condition) -> list[list[Literal]]:
             for part in c.args:
                 out = [a + b for a, b in product(out, walk(part))]
                 if len(out) > MAX_DISJUNCTS:
-                    raise UnsupportedError(f"the condition {cond} has too many disjuncts")
+                    raise UnsupportedError(f"the condition {cond} has too many disjuncts; at most "
+                                           f"{MAX_DISJUNCTS} are supported")
             return out
         if isinstance(c, Or):
             return [d for part in c.args for d in walk(part)]
@@ -171,7 +172,8 @@ def exclusive_dnf(cond: Condition) -> list[list[Literal]]:
                 branch = first[:i] + negation
                 out += split([c for c in (_conjoin(branch, d) for d in rest) if c is not None])
         if len(out) > MAX_DISJUNCTS:
-            raise UnsupportedError(f"the condition {cond} has too many disjuncts")
+            raise UnsupportedError(f"the condition {cond} has too many disjuncts; at most "
+                                   f"{MAX_DISJUNCTS} are supported")
         return out
     return split(dnf(cond))
 

@@ -293,7 +293,8 @@ class _FactWriter:
         """The duration constraint ``?duration op value`` as a lin over the start
         state: tend(end) - tend(start) - value  op  0."""
         if uses_duration(dc.value):
-            raise UnsupportedError(f"the duration constraint {dc} refers to ?duration")
+            raise UnsupportedError(f"the duration constraint {dc} refers to ?duration; it may "
+                                   "compare ?duration with an expression of fluents only")
         form = linear_form(dc.value)
         if form is None:
             form = {self.conds.derive(dc.value, f"the duration constraint {dc}"): Fraction(1)}, \

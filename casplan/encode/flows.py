@@ -110,7 +110,8 @@ def encode_flows(sources: dict[str, tuple[Rate, ...]], fluent_class: dict[Fluent
     for term, rs in sources.items():
         for r in rs:
             if uses_duration(r.rate):
-                raise UnsupportedError(f"the rate of change {r} of ({term}) refers to ?duration",
+                raise UnsupportedError(f"the rate of change {r} of ({term}) refers to ?duration; "
+                                       "a rate may read fluents only",
                                        source=term)
         rates[term] = total_rates(rs)
     model.sources = rates
@@ -251,7 +252,9 @@ def _contexts(model: FlowModel, term: str, fluent: Fluent, rate: Expr,
                         if bad:
                             raise UnsupportedError(f"the rate {rate} of ({term}) on {fluent} has "
                                                    f"no closed form and uses {bad}, which the "
-                                                   "discretised flows cannot express", source=term)
+                                                   "discretised flows cannot express (they take "
+                                                   "+ - * /, natural powers, sqrt, sin, cos, exp "
+                                                   "and log)", source=term)
                 found.append(Context(len(model.contexts) + len(found), term, fluent, own,
                                      present, tuple(s for s in others if s not in present),
                                      system, poly, tuple(copies.items())))
