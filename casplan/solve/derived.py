@@ -15,11 +15,11 @@ import clingo
 
 from ..encode.derived import Derived
 from . import polynomial as P
-from .polynomial import Poly
+from .polynomial import RationalPoly
 from .system import EQ, GE
 
 
-def constraints(derived: Derived, position: clingo.Symbol) -> list[tuple[Poly, str, str | None]]:
+def constraints(derived: Derived, position: clingo.Symbol) -> list[tuple[RationalPoly, str, str | None]]:
     """``(poly, op, variable it defines)`` of ``derived`` at ``position`` (the
     symbol of its variable there)."""
     rest = "".join("," + str(a) for a in position.arguments[1:])
@@ -28,9 +28,9 @@ def constraints(derived: Derived, position: clingo.Symbol) -> list[tuple[Poly, s
         return f"{position.name}({term}{rest})"
 
     target = name(str(derived))
-    out: list[tuple[Poly, str, str | None]] = []
+    out: list[tuple[RationalPoly, str, str | None]] = []
 
-    def auxiliary(op: str, args: list[Poly]) -> Poly:
+    def auxiliary(op: str, args: list[RationalPoly]) -> RationalPoly:
         var = name(f"aux({derived.ident},{len(out)})")
         w = P.variable(var)
         if op == "/":

@@ -45,6 +45,7 @@ class IncrementalSolver:
         self.nonlinear = self.approximation = None
         derived = encoding.conditions.derive.by_ident
         if encoding.flows.nonlinear or derived:
+            # lazy: the non-linear theory's modules take 10 ms to import, and linear tasks never need them
             from .nonlinear import NonlinearTheory
             if encoding.flows.approximate:
                 from .approximate import Approximation

@@ -28,8 +28,10 @@ import clingo
 from ..encode.flows import FlowModel
 from ..encode.names import integer
 from . import polynomial as P
-from .polynomial import Poly
+from .polynomial import RationalPoly
 from .derived import constraints
+from .linear import solve_linear_system
+from .numeric import solve as numeric
 from .system import EQ, Residual, System, all_reasons
 from ..record import record
 
@@ -169,7 +171,6 @@ class NonlinearTheory:
                 return None, True, residual.values(free)
         # a numerical solution is enough: the plan is validated anyway, and it
         # spares loading Z3 where the search never needs a proof from it
-        from .numeric import solve as numeric
         start = _solve_linear([c for c in residual.constraints if P.degree(c[0]) <= 1]) or {}
         # exact flows aim 1e-3 (relative) inside their bounds too: a fuel level
         # that just meets a checkpoint dips below 0 right beside it, and the
@@ -187,7 +188,7 @@ class NonlinearTheory:
             self.stats["numeric failures"] += 1
             return all_reasons(residual.constraints), False, None
         self.stats["z3 calls"] += 1
-        from .z3check import solve
+        from .z3check import solve      # lazy: loading Z3 takes longer than most plans
         timeout = CHECK_TIMEOUT_MS
         if self.deadline is not None:
             timeout = min(timeout, int(1000 * (self.deadline - time.perf_counter())))
@@ -203,7 +204,7 @@ class NonlinearTheory:
 
     # ------------------------------------------------------------ constraints
 
-    def _linear(self, index: int, c: _Linear, present: tuple[int, ...] | None) -> Poly:
+    def _linear(self, index: int, c: _Linear, present: tuple[int, ...] | None) -> RationalPoly:
         """The polynomial of constraint ``index`` with the elements ``present``
         (None: all)."""
         key = (index, present)
@@ -216,7 +217,7 @@ class NonlinearTheory:
             found = self.cache[key] = P.linear(coeffs, -c.bound)
         return found
 
-    def _flow(self, sym: clingo.Symbol, exact: bool) -> list[tuple[Poly, str, str | None]]:
+    def _flow(self, sym: clingo.Symbol, exact: bool) -> list[tuple[RationalPoly, str, str | None]]:
         """The constraints of ``inflow(X,T)`` (the contribution of context X in
         step T) or ``inflow_at(X,x,T,P,Q)`` (the same up to P/Q of step T)."""
         key = sym if exact else (sym, self.approximation.substeps)
@@ -241,7 +242,7 @@ class NonlinearTheory:
         self.cache[key] = found
         return found
 
-    def _derive(self, sym: clingo.Symbol) -> list[tuple[Poly, str, str | None]]:
+    def _derive(self, sym: clingo.Symbol) -> list[tuple[RationalPoly, str, str | None]]:
         """The constraints of ``derive(aux(K),X,T)``: X is derived value K."""
         found = self.cache.get(sym)
         if found is None:
@@ -255,7 +256,6 @@ class NonlinearTheory:
 
 def _solve_linear(constraints) -> dict[str, Fraction] | None:
     """A solution of a linear residual (clingo-lpx on it alone), or None."""
-    from .ezcsp import solve_linear_system
     lines = []
     for p, op, *_ in constraints:
         terms = [f"{integer(c.numerator)}/{integer(c.denominator)}*{m[0][0]}" for m, c in p.items() if m]
