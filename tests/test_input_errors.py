@@ -241,18 +241,29 @@ def test_fact_without_arguments_names_the_only_objects_of_its_types(tmp_path, ca
     check(e, path, 3, 10, "wrong number of arguments for predicate 'available': expected 1, found 0")
 
 
-@pytest.mark.parametrize("folder, line, col, words", [
-    ("automatic-transmission-at1", 121, 1, ["the rate", "other sources"]),     # (:process
+@pytest.mark.parametrize("replace, line, col, words", [
+    # the action refuel (line 6): a power the derived values cannot state
+    (":precondition (available ?t)", 6, 3, ["the comparison (>= (^ (fuel g) 1.5) 1)", "natural powers"]),
+    # a process (line 10) with a rate the discretised flows cannot state
+    (None, 10, 3, ["the rate (^ (fuel g) 1.5) of (burn(g)) on (fuel g)", "natural powers"]),
 ])
-@pytest.mark.shared
-def test_unsupported_ground_construct_names_its_schema(folder, line, col, words):
+def test_unsupported_ground_construct_names_its_schema(tmp_path, replace, line, col, words):
     """What only the encoder finds unsupported (ground expressions have no
-    positions) is reported at the definition of the action it is in."""
+    positions) is reported at the definition of the operator it is in."""
     from casplan.encode.facts import encode
     from casplan.task import load_task
-    from tests.corpus import BENCHMARKS
-    domain = str(BENCHMARKS / folder / "domain.pddl")
-    task = load_task(domain, str(BENCHMARKS / folder / "p01.pddl"))
+    text = DOMAIN.replace(":fluents)", ":fluents :time :negative-preconditions)")
+    if replace is None:
+        text = text.rstrip()[:-1] + """
+  (:process burn
+    :parameters (?g - generator)
+    :precondition (not (generator-ran))
+    :effect (increase (fuel ?g) (* #t (^ (fuel ?g) 1.5)))))
+"""
+    else:
+        text = text.replace(replace, ":precondition (and (available ?t) (>= (^ (fuel ?g) 1.5) 1))")
+    domain = write(tmp_path, "d.pddl", text)
+    task = load_task(domain, write(tmp_path, "p.pddl", PROBLEM))
     with pytest.raises(UnsupportedError) as info:
         encode(task)
     check(info.value, domain, line, col, *words)

@@ -109,3 +109,10 @@ def test_check_lists_every_refused_construct_at_its_place(tmp_path):
     assert errors[1].startswith(f"{domain}:12:3: error: the effect (increase (level) ?duration)")
     assert "only at-end effects" in errors[1]
     assert errors[2].startswith(f"{problem}: error: the comparison") and "0.25" in errors[2]
+
+
+def test_rate_read_of_a_fluent_that_many_sources_change(tmp_path):
+    """heaters: the melt's rate reads the temperature, which seven heaters
+    change: one switched context (casplan/encode/flows.py) instead of 2^7."""
+    text, _ = plan_and_validate(tmp_path, "heaters")
+    assert times(text, "finish") and times(text, "switch-on")

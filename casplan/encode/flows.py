@@ -35,13 +35,16 @@ from itertools import combinations, product
 from math import lcm
 
 from ..errors import UnsupportedError
-from ..record import field, record
+from ..record import field, record, replace
 from ..task.dynamics import ExprPoly, antiderivative, closed_form, integral, total_rates
-from ..expr import Expr, Fluent, Num, Op, degree, fluents_of, linear_form, uses_duration
+from ..expr import Expr, Fluent, Num, Op, degree, fluents_of, linear_form, simplify, uses_duration
 from ..task.model import Rate
 from .names import rational
 
 MAX_CONTEXT_SOURCES = 6      # other sources a contribution may depend on (2^6 contexts)
+# the fluent-like activity (1 or 0 in a step) of a source in a switched
+# context's rates (no PDDL name starts with "?")
+ACTIVE = "?active"
 MAX_COPIES = 2               # copies of a durative action at once
 
 
@@ -59,6 +62,10 @@ class Context:
     rates: dict[Fluent, Expr]        # total rates of the fluents the rate depends on
     poly: ExprPoly | None                # the exact contribution in the elapsed time t, or None
     copies: tuple[tuple[str, int], ...] = ()
+    # a switched context: these sources' rates count times their activity
+    # (Fluent(ACTIVE, (source,)), 1 or 0 in each step), which the theory reads
+    # off the answer, instead of a context per set of them
+    switched: tuple[str, ...] = ()
 
     @property
     def exact(self) -> bool:
@@ -89,6 +96,10 @@ class FlowModel:
     sources: dict[str, dict[Fluent, Expr]] = field(default_factory=dict)  # term -> its rates
     lines: list[str] = field(default_factory=list)
     kinds: dict[str, list[str]] = field(default_factory=dict)  # kind of contribution -> which
+    # the changing fluents that the rate of a source on a fluent reads
+    reads: dict[tuple[str, Fluent], set[Fluent]] = field(default_factory=dict)
+    # the rates of the switched contexts, by their sources and fluents
+    switched: dict[tuple, dict[Fluent, Expr]] = field(default_factory=dict)
 
     @property
     def nonlinear(self) -> bool:
@@ -223,8 +234,12 @@ def _contexts(model: FlowModel, term: str, fluent: Fluent, rate: Expr,
             continue
         closure.add(f)
         for s in drivers.get(f, ()):
-            pending.extend(fluents_of(rates[s][f]) & continuous)
+            if (s, f) not in model.reads:
+                model.reads[s, f] = fluents_of(rates[s][f]) & continuous
+            pending.extend(model.reads[s, f])
     others = sorted({s for f in closure for s in drivers.get(f, ())} - {term})
+    if len(others) > MAX_CONTEXT_SOURCES and not overlapping & {term, *others}:
+        return [_switched(model, term, fluent, rate, rates, closure, others)]
     if len(others) > MAX_CONTEXT_SOURCES:
         raise UnsupportedError(f"the rate {rate} of ({term}) on {fluent} depends on "
                                f"{len(others)} other sources (each set of them that may be "
@@ -259,6 +274,44 @@ def _contexts(model: FlowModel, term: str, fluent: Fluent, rate: Expr,
                                      present, tuple(s for s in others if s not in present),
                                      system, poly, tuple(copies.items())))
     return found
+
+
+def _switched(model: FlowModel, term: str, fluent: Fluent, rate: Expr,
+              rates: dict[str, dict[Fluent, Expr]], closure: set[Fluent],
+              others: list[str]) -> Context:
+    """The one context of ``term``'s contribution to ``fluent`` when too many
+    other sources drive what its rate reads for a context per set of them:
+    each source's rates count times its activity in the step (``switch``
+    gives the context of the sources active in a step)."""
+    sources = tuple(sorted((term, *others)))
+    key = (sources, frozenset(closure))
+    system = model.switched.get(key)
+    if system is None:
+        for s in sources:
+            for f, r in rates[s].items():
+                bad = _unapproximable(r) if f in closure else None
+                if bad:
+                    raise UnsupportedError(f"the rate {r} of ({s}) on {f} uses {bad}, which "
+                                           "the discretised flows cannot express (they take "
+                                           "+ - * /, natural powers, sqrt, sin, cos, exp and "
+                                           "log)", source=s)
+        system = model.switched[key] = {
+            f: Op("+", tuple(Op("*", (Fluent(ACTIVE, (s,)), rates[s][f]))
+                             for s in sources if f in rates[s]))
+            for f in closure}
+    return Context(len(model.contexts), term, fluent, rate, (), (), system, None,
+                   switched=sources)
+
+
+def switch(ctx: Context, active: tuple[str, ...]) -> Context:
+    """The switched context ``ctx`` in a step in which the sources ``active`` (of
+    its ``switched``) are: the context of those sources, discretised."""
+    on = set(active)
+    rates = {f: [term.args[1] for term in e.args if term.args[0].args[0] in on]
+             for f, e in ctx.rates.items()}
+    return replace(ctx, present=tuple(s for s in active if s != ctx.source),
+                   rates={f: simplify(Op("+", tuple(rs))) for f, rs in rates.items() if rs},
+                   switched=())
 
 
 def _times(k: int, expr: Expr) -> Expr:

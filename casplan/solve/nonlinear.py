@@ -25,7 +25,7 @@ from fractions import Fraction
 
 import clingo
 
-from ..encode.flows import FlowModel
+from ..encode.flows import FlowModel, switch
 from ..encode.names import integer
 from . import polynomial as P
 from .polynomial import RationalPoly
@@ -65,6 +65,8 @@ class NonlinearTheory:
         self.flow_atoms: list[tuple[int, clingo.Symbol, bool]] = []
         # derive atoms: literal, symbol, whether the value is exact (no sin, ...)
         self.derive_atoms: list[tuple[int, clingo.Symbol, bool]] = []
+        # active(S,T) atoms (for switched contexts): (source term, step) -> literal
+        self.activity: dict[tuple[str, int], int] = {}
         self.cache: dict = {}
         # per solver thread: the solution of its last accepted check, or None
         self.solutions: dict[int, dict[str, Fraction] | None] = {}
@@ -97,6 +99,10 @@ class NonlinearTheory:
                     self._known.add(sym)
                     exact = self.flows.contexts[sym.arguments[0].number].exact
                     self.flow_atoms.append((init.solver_literal(sa.literal), sym, exact))
+        if any(c.switched for c in self.flows.contexts.values()):
+            for sa in init.symbolic_atoms.by_signature("active", 2):
+                source, step = sa.symbol.arguments
+                self.activity[str(source), step.number] = init.solver_literal(sa.literal)
         for sa in init.symbolic_atoms.by_signature("derive", 3):
             sym = sa.symbol
             if sym not in self._known:
@@ -127,11 +133,12 @@ class NonlinearTheory:
                 system.add(self._linear(index, c, present), c.op, 1 << len(reasons))
                 reasons.append(reason)
         for lit, sym, exact in flows:
-            for poly, op, defines in self._flow(sym, exact):
+            active, switches = self._switches(sym, true)
+            for poly, op, defines in self._flow(sym, exact, active):
                 system.add(poly, op, 1 << len(reasons), defines)
             if not exact:
                 approximate |= 1 << len(reasons)
-            reasons.append([lit])
+            reasons.append([lit, *switches])
         for lit, sym, exact in derives:
             for poly, op, defines in self._derive(sym):
                 system.add(poly, op, 1 << len(reasons), defines)
@@ -217,10 +224,30 @@ class NonlinearTheory:
             found = self.cache[key] = P.linear(coeffs, -c.bound)
         return found
 
-    def _flow(self, sym: clingo.Symbol, exact: bool) -> list[tuple[RationalPoly, str, str | None]]:
+    def _switches(self, sym: clingo.Symbol, true) -> tuple[tuple[str, ...], list[int]]:
+        """For a switched context (casplan/encode/flows.py): the sources active in
+        the step of ``sym`` and the literals that say so (true ones, and the
+        negations of false ones); else nothing."""
+        ctx = self.flows.contexts[sym.arguments[0].number]
+        if not ctx.switched:
+            return (), []
+        step = sym.arguments[1 if sym.name == "inflow" else 2].number
+        active, literals = [], []
+        for source in ctx.switched:
+            lit = self.activity.get((source, step))
+            if lit is not None:
+                on = true(lit)
+                literals.append(lit if on else -lit)
+                if on:
+                    active.append(source)
+        return tuple(active), literals
+
+    def _flow(self, sym: clingo.Symbol, exact: bool, active: tuple[str, ...] = ()) \
+            -> list[tuple[RationalPoly, str, str | None]]:
         """The constraints of ``inflow(X,T)`` (the contribution of context X in
-        step T) or ``inflow_at(X,x,T,P,Q)`` (the same up to P/Q of step T)."""
-        key = sym if exact else (sym, self.approximation.substeps)
+        step T) or ``inflow_at(X,x,T,P,Q)`` (the same up to P/Q of step T);
+        ``active``: the sources of a switched context active in the step."""
+        key = (sym, active) if exact else (sym, active, self.approximation.substeps)
         found = self.cache.get(key)
         if found is not None:
             return found
@@ -234,6 +261,8 @@ class NonlinearTheory:
         duration = P.scale(P.linear({f"tend({step})": Fraction(1), f"tstart({step})": Fraction(-1)}),
                            fraction)
         start = {f: P.variable(f"v_initial({t},{step})") for f, t in self.flows.terms.items()}
+        if ctx.switched:
+            ctx = switch(ctx, active)
         if ctx.exact:
             found = [(P.add(P.variable(target), P.of_flow(ctx.poly, duration, start), Fraction(-1)),
                       EQ, None)]

@@ -1,0 +1,5 @@
+(define (problem heaters-7)
+  (:domain heaters)
+  (:objects h1 h2 h3 h4 h5 h6 h7 - heater)
+  (:init (= (temp) 0) (= (ice) 2))
+  (:goal (finished)))
