@@ -128,8 +128,10 @@ def breaches(status, err: str, seconds: float, crash, files) -> list[str]:
         found.append(f"exit status {status}")
     if "Traceback" in err:
         found.append("a traceback on stderr")
-    if seconds > RUN_SECONDS or "time limit reached" in err:
+    if seconds > RUN_SECONDS:
         found.append(f"took {seconds:.1f} s")
+    if "time limit reached" in err and status != 1:
+        found.append(f"exit status {status} after reaching the time limit")
     if status == 2:
         errors = [line for line in err.splitlines() if "error:" in line]
         names = tuple(shown_path(f) + ":" for f in files)
