@@ -40,7 +40,7 @@ from .validate import read_plan, validate
 from .validate.report import Report
 
 MAX_EXPANSIONS = 20
-DEFAULT_VARIANT = "estim"      # same as basic where no fluent is tracked; see bench/RESULTS.md
+DEFAULT_VARIANT = "estim"      # same as basic where no fluent is tracked; measured in bench/HISTORY.md
 
 
 @record(frozen=True)

@@ -43,7 +43,7 @@ def configure(parser) -> None:
                         help="give up once the process has used this much memory (default: "
                              "no limit)")
     parser.add_argument("--encoding", choices=("basic", "heur", "estim"), default=None,
-                        help="encoding variant (default: the fastest measured, see bench/RESULTS.md)")
+                        help="encoding variant (default: the fastest measured, see bench/HISTORY.md)")
     parser.add_argument("--solver", choices=("lpx", "ezcsp"), default="lpx",
                         help="lpx: clingo with the clingo-lpx theory propagating during search "
                              "(default); ezcsp: the paper's generate-and-test (answer sets first, "

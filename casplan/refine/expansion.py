@@ -58,8 +58,8 @@ EDGE = Fraction(1, 1000)    # fractions this close to a step's ends are its ends
 # Checkpoints for an event or process switch the candidate did not foresee: at
 # its instant and evenly between there and the end of the step. A condition that
 # crossed its bound inside a step mostly stays crossed for a while, and a single
-# checkpoint only moves the crossing a little further each time (descent p18,
-# two thrusts: 20 expansions at creeping instants without, 1 with them).
+# checkpoint only moves the crossing a little further each time, so one
+# expansion puts several where the next crossings would creep to.
 POINTS = 4
 
 

@@ -35,11 +35,11 @@ from . import polynomial as P
 from .polynomial import RationalPoly
 from .system import EQ, GE, LE
 
-# 16 sub-steps of at most 1 from the start (measured against 8 of at most 2,
-# each folder run whole): solar-rover's charging otherwise passes its blow-up
-# (the validator then takes 4 s to reject it), and the car with drag needs
-# this resolution anyway; descent's steps are longer and its systems larger
-# (85 s against 45 s for p01-p17), but it solves the same instances
+# Sub-steps start fine (16, each at most 1 time unit long): flows that blow up
+# (a charge rate that grows with the charge, drag that grows with speed) pass
+# their blow-up between coarser sub-steps, and a candidate that the validator
+# must then reject costs more than the larger system; long steps pay for it
+# in larger systems but solve the same instances (bench/HISTORY.md)
 SUBSTEPS = 16
 LENGTH = Fraction(1)         # of a sub-step, at most
 MAX_SUBSTEPS = 128

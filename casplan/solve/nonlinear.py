@@ -154,10 +154,9 @@ class NonlinearTheory:
         # spares loading Z3 where the search never needs a proof from it
         start = _solve_linear([c for c in residual.constraints if P.degree(c[0]) <= 1]) or {}
         # exact flows aim 1e-3 (relative) inside their bounds too: a fuel level
-        # that just meets a checkpoint dips below 0 right beside it, and the
-        # next expansion only moves the dip (generator-nonlinear-rate p09: 63
-        # expansions with 1e-6, 7 with 1e-3); where there is less room, Z3's
-        # model on the bound is kept
+        # that just meets a checkpoint dips below 0 right beside it, and each
+        # further expansion would only move the dip a little; where there is
+        # less room, Z3's model on the bound is kept
         margin = self.approximation.margin if approximate else 1e-3
         found = numeric(residual.constraints, start, margin)
         if found is not None:
