@@ -40,7 +40,7 @@ from .validate import read_plan, refused_initial_event, validate
 from .validate.report import Report
 
 MAX_EXPANSIONS = 20
-DEFAULT_VARIANT = "estim"      # same as basic where no fluent is tracked; see bench/RESULTS.md
+DEFAULT_VARIANT = "estim"      # same as basic where no fluent is tracked; measured in bench/HISTORY.md
 
 
 @record(frozen=True)
@@ -438,9 +438,10 @@ def _horizons(steps: list[int]) -> str:
 
 def _solver(encoding: Encoding, options: PlannerOptions):
     if options.solver == "ezcsp":
-        if encoding.flows.nonlinear:
+        if encoding.flows.nonlinear or encoding.conditions.derive.by_ident:
             raise UnsupportedError("the generate-and-test solver (--solver ezcsp) has linear "
-                                   "constraints only; this task has non-linear change")
+                                   "constraints only; this task has non-linear change or "
+                                   "non-linear expressions")
         from .solve.ezcsp import GenerateAndTest    # lazy: only --solver ezcsp needs it (1 ms)
         return GenerateAndTest(encoding)
     arguments = ["--heuristic=Domain"] if "#heuristic" in encoding.base else []  # heur, eager

@@ -25,10 +25,11 @@ from fractions import Fraction
 
 import clingo
 
-from ..encode.flows import FlowModel
+from ..encode.flows import FlowModel, switch
 from ..encode.names import integer
 from . import polynomial as P
 from .polynomial import RationalPoly
+from .derived import constraints
 from .linear import solve_linear_system
 from .numeric import solve as numeric
 from .system import EQ, Residual, System, all_reasons
@@ -52,13 +53,20 @@ class _Linear:
 class NonlinearTheory:
     """A clingo propagator for the polynomial constraints of a task."""
 
-    def __init__(self, flows: FlowModel, approximation=None):
+    def __init__(self, flows: FlowModel, approximation=None, derived: dict | None = None):
         self.flows = flows
+        # derived values (casplan/encode/derived.py) by ident, shared with the
+        # encoding, which a refinement may extend
+        self.derived = {} if derived is None else derived
         self.approximation = approximation      # constraints of discretised contexts
         self.linear: list[_Linear] = []
         self.literals: dict[int, None] = {}     # the distinct literals of ``linear``
         # inflow / inflow_at atoms: literal, symbol, whether their context is exact
         self.flow_atoms: list[tuple[int, clingo.Symbol, bool]] = []
+        # derive atoms: literal, symbol, whether the value is exact (no sin, ...)
+        self.derive_atoms: list[tuple[int, clingo.Symbol, bool]] = []
+        # active(S,T) atoms (for switched contexts): (source term, step) -> literal
+        self.activity: dict[tuple[str, int], int] = {}
         self.cache: dict = {}
         # per solver thread: the solution of its last accepted check, or None
         self.solutions: dict[int, dict[str, Fraction] | None] = {}
@@ -91,12 +99,23 @@ class NonlinearTheory:
                     self._known.add(sym)
                     exact = self.flows.contexts[sym.arguments[0].number].exact
                     self.flow_atoms.append((init.solver_literal(sa.literal), sym, exact))
+        if any(c.switched for c in self.flows.contexts.values()):
+            for sa in init.symbolic_atoms.by_signature("active", 2):
+                source, step = sa.symbol.arguments
+                self.activity[str(source), step.number] = init.solver_literal(sa.literal)
+        for sa in init.symbolic_atoms.by_signature("derive", 3):
+            sym = sa.symbol
+            if sym not in self._known:
+                self._known.add(sym)
+                exact = not self.derived[sym.arguments[0].arguments[0].number].numeric
+                self.derive_atoms.append((init.solver_literal(sa.literal), sym, exact))
 
     def check(self, control: clingo.PropagateControl) -> None:
         true = control.assignment.is_true
         flows = [f for f in self.flow_atoms if true(f[0])]
+        derives = [d for d in self.derive_atoms if true(d[0])]
         thread = control.thread_id
-        if not flows:
+        if not flows and not derives:
             self.solutions[thread] = None
             return
         started = time.perf_counter()
@@ -114,7 +133,14 @@ class NonlinearTheory:
                 system.add(self._linear(index, c, present), c.op, 1 << len(reasons))
                 reasons.append(reason)
         for lit, sym, exact in flows:
-            for poly, op, defines in self._flow(sym, exact):
+            active, switches = self._switches(sym, true)
+            for poly, op, defines in self._flow(sym, exact, active):
+                system.add(poly, op, 1 << len(reasons), defines)
+            if not exact:
+                approximate |= 1 << len(reasons)
+            reasons.append([lit, *switches])
+        for lit, sym, exact in derives:
+            for poly, op, defines in self._derive(sym):
                 system.add(poly, op, 1 << len(reasons), defines)
             if not exact:
                 approximate |= 1 << len(reasons)
@@ -154,11 +180,10 @@ class NonlinearTheory:
         # spares loading Z3 where the search never needs a proof from it
         start = _solve_linear([c for c in residual.constraints if P.degree(c[0]) <= 1]) or {}
         # exact flows aim 1e-3 (relative) inside their bounds too: a fuel level
-        # that just meets a checkpoint dips below 0 right beside it, and the
-        # next expansion only moves the dip (generator-nonlinear-rate p09: 63
-        # expansions with 1e-6, 7 with 1e-3); where there is less room, Z3's
-        # model on the bound is kept
-        margin = self.approximation.margin if approximate else 1e-3
+        # that just meets a checkpoint dips below 0 right beside it, and each
+        # further expansion would only move the dip a little; where there is
+        # less room, Z3's model on the bound is kept
+        margin = self.approximation.margin if approximate and self.approximation else 1e-3
         found = numeric(residual.constraints, start, margin)
         if found is not None:
             return None, True, residual.values(found)
@@ -198,10 +223,30 @@ class NonlinearTheory:
             found = self.cache[key] = P.linear(coeffs, -c.bound)
         return found
 
-    def _flow(self, sym: clingo.Symbol, exact: bool) -> list[tuple[RationalPoly, str, str | None]]:
+    def _switches(self, sym: clingo.Symbol, true) -> tuple[tuple[str, ...], list[int]]:
+        """For a switched context (casplan/encode/flows.py): the sources active in
+        the step of ``sym`` and the literals that say so (true ones, and the
+        negations of false ones); else nothing."""
+        ctx = self.flows.contexts[sym.arguments[0].number]
+        if not ctx.switched:
+            return (), []
+        step = sym.arguments[1 if sym.name == "inflow" else 2].number
+        active, literals = [], []
+        for source in ctx.switched:
+            lit = self.activity.get((source, step))
+            if lit is not None:
+                on = true(lit)
+                literals.append(lit if on else -lit)
+                if on:
+                    active.append(source)
+        return tuple(active), literals
+
+    def _flow(self, sym: clingo.Symbol, exact: bool, active: tuple[str, ...] = ()) \
+            -> list[tuple[RationalPoly, str, str | None]]:
         """The constraints of ``inflow(X,T)`` (the contribution of context X in
-        step T) or ``inflow_at(X,x,T,P,Q)`` (the same up to P/Q of step T)."""
-        key = sym if exact else (sym, self.approximation.substeps)
+        step T) or ``inflow_at(X,x,T,P,Q)`` (the same up to P/Q of step T);
+        ``active``: the sources of a switched context active in the step."""
+        key = (sym, active) if exact else (sym, active, self.approximation.substeps)
         found = self.cache.get(key)
         if found is not None:
             return found
@@ -215,12 +260,22 @@ class NonlinearTheory:
         duration = P.scale(P.linear({f"tend({step})": Fraction(1), f"tstart({step})": Fraction(-1)}),
                            fraction)
         start = {f: P.variable(f"v_initial({t},{step})") for f, t in self.flows.terms.items()}
+        if ctx.switched:
+            ctx = switch(ctx, active)
         if ctx.exact:
             found = [(P.add(P.variable(target), P.of_flow(ctx.poly, duration, start), Fraction(-1)),
                       EQ, None)]
         else:
             found = self.approximation(ctx, target, duration, start, str(at))
         self.cache[key] = found
+        return found
+
+    def _derive(self, sym: clingo.Symbol) -> list[tuple[RationalPoly, str, str | None]]:
+        """The constraints of ``derive(aux(K),X,T)``: X is derived value K."""
+        found = self.cache.get(sym)
+        if found is None:
+            derived = self.derived[sym.arguments[0].arguments[0].number]
+            found = self.cache[sym] = constraints(derived, sym.arguments[1])
         return found
 
     def statistics(self) -> dict:
