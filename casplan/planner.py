@@ -27,7 +27,7 @@ from fractions import Fraction
 from typing import Callable
 
 from .encode.facts import VARIANTS, Encoding, Options, encode
-from .encode.objective import Objective, objective
+from .encode.objective import MINIMISE_TOTAL_TIME, Objective, objective
 from .errors import UnsupportedError
 from .plan import Plan
 from .record import field, record
@@ -160,8 +160,7 @@ def _without_happenings(task: Task, options: PlannerOptions, event) -> Result:
                        message=f"the empty plan: {why}, and the goal holds in the initial state")
         if task.metric is not None or options.optimise:
             found.metric = report.metric if task.metric is not None else report.time
-            found.objective = "minimize (total-time)" if task.metric is None else \
-                f"{task.metric.direction} {task.metric.expr}"
+            found.objective = str(task.metric or MINIMISE_TOTAL_TIME)
         if options.optimise:
             found.optimality = "the only valid plan"
         return found
@@ -363,8 +362,7 @@ class _Search:
                            flows=f"approximate ({self.solver.approximation.describe()})"
                            if approximate else "exact")
         if self.task.metric is not None:
-            done.metric, done.objective = report.metric, \
-                f"{self.task.metric.direction} {self.task.metric.expr}"
+            done.metric, done.objective = report.metric, str(self.task.metric)
         return done
 
     def slack_only(self, done: Result, why: str) -> Result:

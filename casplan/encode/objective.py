@@ -44,7 +44,7 @@ class Objective:
         return self.metric.direction == "minimize"
 
     def describe(self) -> str:
-        return f"{self.metric.direction} {self.metric.expr}"
+        return str(self.metric)
 
     def cost(self, value: Fraction) -> Fraction:
         """What the search lowers: the value, or its negation when maximising."""

@@ -122,6 +122,9 @@ class Metric:
     direction: str             # 'minimize' | 'maximize'
     expr: Expr                 # may contain the fluent (total-time)
 
+    def __str__(self) -> str:
+        return f"{self.direction} {self.expr}"
+
 
 TOTAL_TIME = Fluent("total-time")
 

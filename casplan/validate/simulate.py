@@ -279,7 +279,8 @@ class Simulation:
     def reject_maybe(self, left_out: list, changes: Changes, what: str) -> None:
         """Fail on the first of ``left_out``: events to fire or processes to
         start after ``changes`` that VAL may leave out."""
-        for x in left_out:
+        if left_out:
+            x = left_out[0]
             names = sorted({str(f) for f in changes.fluents}) + sorted(str(a) for a in changes.atoms)
             self.fail("val-trigger",
                       f"at time {format_time(self.time)}, VAL may not {what} ({x.name}): its "
