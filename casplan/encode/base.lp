@@ -93,6 +93,8 @@
 %                            the end
 %   falsifier(X,J,L,Lc)      the same for its negation
 %   falsifier_exact(X,J,L)   its negation without the validator's slack
+%   edge(X,J,L,F)            half-space J holds (L), is false (F), closed at
+%                            its bound without the slack
 % Continuous change (casplan/encode/flows.py):
 %   changes(S,N)             source S changes N while active
 %   rate(S,N,P,Q)            at the constant rate P/Q
@@ -151,6 +153,7 @@
 %   stopped(P,t)             P stopped by itself at the beginning of step t
 %   triggered(E,J,t)         E fires at the end of step t, its half-space J
 %                            having been false until then
+%   moves(X,J,t)             a fluent of half-space J of X changes along step t
 %   final_false(E,J,t)       after the last happening E stays off by half-space J
 %   zero(t)                  step t takes no time
 %   planned(t)               an action, snap action or timed literal in step t
@@ -404,6 +407,13 @@ settled(t) :- idle(t), settled(T0), T0 = t-1.
 1 { active(P,t) ; is_false(P,J,t) : falsifier(P,J,_,_) } 1 :- process(P), enabled(P,t).
 need(L,initial,t) :- active(P,t), process(P), numcond(P,_,L,_).
 need(Lc,final,t) :- active(P,t), process(P), numcond(P,_,_,Lc).
+% Along a flow the validator judges a comparison that changes exactly, without
+% the slack (casplan/validate/search.py): where a fluent of half-space J moves
+% in step t, a process active there holds J at the end of the step without
+% the slack, and an event fires where the flow reaches J's bound itself.
+moves(X,J,t) :- edge(X,J,L,_), coef(L,N,_,_), ab(N,t), not zero(t).
+moves(X,J,t) :- edge(X,J,L,_), coef(L,A,_,_), reads(A,N), ab(N,t), not zero(t).
+need(L,final,t) :- active(P,t), process(P), moves(P,J,t), edge(P,J,L,_).
 need(L,initial,t) :- is_false(X,J,t), falsifier(X,J,L,_), not stopped(X,t).
 % The validator judges a condition exactly where it changes along a flow, and
 % with its slack at happenings: a process that stays off until the end of the
@@ -418,14 +428,16 @@ need(L,final,t) :- is_false(P,J,t), process(P), falsifier_exact(P,J,L).
 % an event that would start a cascade firing it again at once (casplan/encode/
 % cascades.py) makes the plan invalid
 :- occurs(E,t), refires(E).
-need(L,final,t) :- is_false(E,J,t), event(E), falsifier(E,J,L,_).
+need(L,final,t) :- is_false(E,J,t), event(E), falsifier(E,J,L,_), not moves(E,J,t).
+need(L,final,t) :- is_false(E,J,t), event(E), falsifier_exact(E,J,L), moves(E,J,t).
 need(Lc,final,t) :- occurs(E,t), event(E), numcond(E,_,_,Lc).
+need(L,final,t) :- occurs(E,t), event(E), moves(E,J,t), edge(E,J,L,_).
 % an event fires at the first instant its condition holds: either the step has
 % no duration (the happenings before made the condition true), or one of its
 % conditions is false until the end of the step
 1 { zero(t) ; triggered(E,J,t) : falsifier(E,J,_,_) } 1 :- occurs(E,t), event(E).
 need(L,initial,t) :- triggered(E,J,t), falsifier(E,J,L,_).
-need(Lc,final,t) :- triggered(E,J,t), falsifier(E,J,_,Lc).
+need(F,final,t) :- triggered(E,J,t), edge(E,J,_,F).
 
 
 % ================================================================== tils(t)

@@ -44,12 +44,16 @@ class Linear:
 class Switch:
     """One half-space of a process or event condition: holds (as written at the
     start of a step, closed at its end) or is false (likewise, and without the
-    slack, where the validator compares exactly)."""
+    slack, where the validator compares exactly); ``edge`` and ``false_edge``:
+    it holds, is false, closed at the bound itself (where the validator sees a
+    flow cross it)."""
     true: Linear
     true_closed: Linear
     false: Linear
     false_closed: Linear
     false_exact: Linear
+    edge: Linear
+    false_edge: Linear
 
 
 def linear(cmp: Compare, derive=None) -> tuple[dict[Fluent, Fraction], Fraction] | None:
@@ -115,7 +119,8 @@ def switches(cmp: Compare, slack: Fraction, margin: Fraction, derive=None) \
                       Linear(key, "ge", bound),
                       Linear(key, "le", bound if strict else bound - margin),
                       Linear(key, "le", bound),
-                      Linear(key, "le", k if strict else k - margin))
+                      Linear(key, "le", k if strict else k - margin),
+                      Linear(key, "ge", k), Linear(key, "le", k))
 
     def upper(shift: Fraction, strict: bool) -> Switch:     # x <= k (x < k if strict)
         bound = k + shift
@@ -123,7 +128,8 @@ def switches(cmp: Compare, slack: Fraction, margin: Fraction, derive=None) \
                       Linear(key, "le", bound),
                       Linear(key, "ge", bound if strict else bound + margin),
                       Linear(key, "ge", bound),
-                      Linear(key, "ge", k if strict else k + margin))
+                      Linear(key, "ge", k if strict else k + margin),
+                      Linear(key, "le", k), Linear(key, "ge", k))
 
     if cmp.op in (">", ">="):
         return [lower(slack, cmp.op == ">")]
@@ -343,4 +349,5 @@ class ConditionFacts:
             self.lines.append(f"numcond({term},{j},{self.lin(half.true)},{self.lin(half.true_closed)}).")
             self.lines.append(f"falsifier({term},{j},{self.lin(half.false)},{self.lin(half.false_closed)}).")
             self.lines.append(f"falsifier_exact({term},{j},{self.lin(half.false_exact)}).")
+            self.lines.append(f"edge({term},{j},{self.lin(half.edge)},{self.lin(half.false_edge)}).")
         return True
