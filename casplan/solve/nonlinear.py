@@ -31,6 +31,7 @@ from . import polynomial as P
 from .polynomial import RationalPoly
 from .derived import constraints
 from .linear import solve_linear_system
+from .interval import refute
 from .numeric import solve as numeric
 from .system import EQ, Residual, System, all_reasons
 from ..record import record
@@ -72,7 +73,8 @@ class NonlinearTheory:
         self.solutions: dict[int, dict[str, Fraction] | None] = {}
         self.deadline: float | None = None      # perf_counter time at which to give up
         self.stats = {"checks": 0, "nogoods": 0, "temporary nogoods": 0, "z3 calls": 0,
-                      "unknown": 0, "numeric failures": 0, "time": 0.0}
+                      "unknown": 0, "numeric failures": 0, "refuted by bounds": 0,
+                      "time": 0.0}
         self._seen: set[int] = set()
         self._known: set[clingo.Symbol] = set()
 
@@ -176,6 +178,12 @@ class NonlinearTheory:
             free = _solve_linear(residual.constraints)
             if free is not None:
                 return None, True, residual.values(free)
+        # bounds refute most hopeless systems at a fraction of a failed descent,
+        # with a smaller conflict
+        refuted = refute(residual.constraints)
+        if refuted is not None:
+            self.stats["refuted by bounds"] += 1
+            return refuted, True, None
         # a numerical solution is enough: the plan is validated anyway, and it
         # spares loading Z3 where the search never needs a proof from it
         start = _solve_linear([c for c in residual.constraints if P.degree(c[0]) <= 1]) or {}

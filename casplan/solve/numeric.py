@@ -35,13 +35,17 @@ TOLERANCE = 1e-9
 # the generated functions write constants with repr(), which gives inf and nan
 _CONSTANTS = {"inf": math.inf, "nan": math.nan}
 ITERATIONS = 60
+# a descent whose cost fell by less than this share over the last PATIENCE
+# iterations has stalled
+PATIENCE = 10
+STALL = 1e-2
 
 
 def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict[str, Fraction] | None:
     """Values of every variable of ``constraints`` (as from a Residual) that
     satisfy them, or None; inequalities are aimed at ``margin`` times their
     bound (at least ``margin``) inside."""
-    order = _forward(constraints)
+    order = definition_order(constraints)
     if order is None:
         return None
     shooting = _Shooting(constraints, order, margin)
@@ -100,13 +104,17 @@ class _Shooting:
         point just on a bound (a fuel level of exactly 0 where its curve has its
         minimum) tips over in the validator's floats."""
         damping = 1e-3
+        costs = []
         for _ in range(ITERATIONS):
             if max(map(abs, r), default=0.0) <= TOLERANCE:
+                break
+            cost = sum(map(mul, r, r))
+            costs.append(cost)
+            if len(costs) > PATIENCE and cost > (1 - STALL) * costs[-1 - PATIENCE]:
                 break
             jacobian = self._jacobian(x, r)
             if jacobian is None:
                 return None
-            cost = sum(map(mul, r, r))
             normal, gradient = _normal_equations(jacobian, r)
             if not any(gradient):
                 break       # no direction lowers the cost: every step below would be 0
@@ -226,7 +234,7 @@ def _fenced(rest: list[tuple[RationalPoly, str]], free: list[str], x: list[float
     return namespace["project"]
 
 
-def _forward(constraints) -> list[tuple[str, RationalPoly]] | None:
+def definition_order(constraints) -> list[tuple[str, RationalPoly]] | None:
     """The kept definitions in an order in which each reads only variables
     defined before it (or free ones); None if they are circular. A call
     (casplan/solve/polynomial.py) is defined by the variable it reads."""

@@ -1,0 +1,353 @@
+"""Interval arithmetic on a residual: a cheap proof that it has no solution,
+and of which of its constraints.
+
+When the numerical method (casplan/solve/numeric.py) fails, nothing is
+proven, and the nogood forbids the whole assignment; a descent that fails
+costs a hundred times an evaluation. Most of the assignments that fail are
+hopeless for a plain reason (a speed that starts at 0 with nothing to raise
+it stays 0 through every sub-step, so no distance comes of it), which bounds
+show: bounds on the free variables from their linear constraints, then on
+each defined variable, in the order in which the numerical method computes
+them, from the bounds of what it reads. A constraint whose bounds exclude it
+is false everywhere, and the reasons of the constraints that its bounds came
+from are a conflict: mostly a few steps of the plan, not all of them, so the
+search learns to avoid what caused it. Every operation rounds outward, so a
+refutation holds for the real numbers.
+
+The end times ``tend(k)`` are bounded only by each other, and bounds on a
+duration ``tend(k) - tend(j)`` from theirs would be useless; so the end times
+are written as sums of the durations between them (each bounded by the
+separation from below, by the sub-steps' length times their number from
+above, where it has discretised flows) before any bound is taken.
+"""
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+from . import polynomial as P
+from .numeric import definition_order
+from .polynomial import RationalPoly
+from .system import EQ, LE
+
+INF = math.inf
+Interval = tuple[float, float]
+EVERYTHING: Interval = (-INF, INF)
+ROUNDS = 8              # of the linear bounds on the free variables
+
+
+def refute(constraints) -> int | None:
+    """The reasons of constraints of a residual (``(poly, op, reasons,
+    defines)``) that cannot hold together, or None where the bounds find none."""
+    order = definition_order(constraints)
+    if order is None:
+        return None
+    why: dict[str, int] = {}
+    for _, _, reasons, defines in constraints:
+        if defines is not None:
+            why[defines] = reasons
+    defined = {x for x, _ in order}
+    checks = [(p, op, reasons) for p, op, reasons, defines in constraints if defines is None]
+    bounds = _Bounds(_end_times(checks, defined))
+    found = bounds.linear([(bounds.in_durations(p), op, reasons) for p, op, reasons in checks
+                           if P.degree(p) <= 1 and not P.variables(p) & defined])
+    if found is not None:
+        return found
+    bounds.add_end_times()
+    single: dict[str, list] = {}
+    for c in checks:
+        names = P.variables(c[0])
+        if len(names) == 1 and P.degree(c[0]) == 1 and names <= defined:
+            single.setdefault(next(iter(names)), []).append(c)
+    for x, p in order:
+        called = P.called(x)
+        if called:
+            value, reasons = _call(called[0], bounds.get(called[1])), bounds.why(called[1])
+        else:
+            value, reasons = _definition(x, p, bounds)
+            reasons |= why.get(x, 0)
+        if value is None:
+            return reasons
+        bounds.set(x, value, reasons)
+        for c in single.get(x, ()):
+            found = bounds.narrow(c)
+            if found is not None:
+                return found
+    conflicts = [reasons | bounds.why_all(p) for p, op, reasons in checks
+                 if not _possible(bounds.poly(p), op)]
+    return min(conflicts, key=int.bit_count, default=None)
+
+
+class _Bounds:
+    """An interval for each variable with the reasons it came from (a
+    variable without one is unbounded, for no reason). The free end times
+    ``ends`` (in order) are sums of durations: ``tend`` number j is
+    ``dt(0) + ... + dt(j)``, and a term linear in them is bounded through
+    the durations (``poly``)."""
+
+    def __init__(self, ends: list[str]) -> None:
+        self.values: dict[str, Interval] = {}
+        self.reasons: dict[str, int] = {}
+        self.ends = {x: j for j, x in enumerate(ends)}
+        self.durations = [f"dt({j})" for j in range(len(ends))]
+
+    def get(self, x: str) -> Interval:
+        return self.values.get(x, EVERYTHING)
+
+    def why(self, x: str) -> int:
+        return self.reasons.get(x, 0)
+
+    def why_all(self, p: RationalPoly) -> int:
+        out = 0
+        for x in P.variables(p):
+            out |= self.reasons.get(x, 0)
+        return out
+
+    def set(self, x: str, value: Interval, reasons: int) -> None:
+        self.values[x] = value
+        self.reasons[x] = reasons
+
+    def in_durations(self, p: RationalPoly) -> RationalPoly:
+        """A linear ``p`` over the durations in place of the end times."""
+        out: RationalPoly = {}
+        weights = [Fraction(0)] * len(self.durations)
+        for mono, c in p.items():
+            j = self.ends.get(mono[0][0]) if mono else None
+            if j is None:
+                out[mono] = c
+            else:
+                weights[j] += c
+        total = Fraction(0)
+        for j in reversed(range(len(weights))):     # dt(i) is in every end time from i on
+            total += weights[j]
+            if total:
+                out[((self.durations[j], 1),)] = total
+        return out
+
+    def add_end_times(self) -> None:
+        """Bounds of the end times from the durations', for terms that are not
+        linear in them."""
+        lo = hi = 0.0
+        reasons = 0
+        for x, j in self.ends.items():
+            d = self.get(self.durations[j])
+            lo, hi = _down(lo + d[0]), _up(hi + d[1])
+            reasons |= self.why(self.durations[j])
+            self.set(x, (lo, hi), reasons)
+
+    def poly(self, p: RationalPoly, skip: str | None = None) -> Interval:
+        """The bounds of ``p`` (without its terms in ``skip``). The terms
+        linear in one end time are gathered by what else they hold (their
+        rest), and each rest's linear form in the end times is bounded
+        through the durations: (tend(1) - tend(0)) * x is dt(1) * x."""
+        lo = hi = 0.0
+        ends, values = self.ends, self.values
+        linear: dict[tuple, dict[int, Fraction]] = {}
+        for mono, c in p.items():
+            end = None
+            for item in mono:
+                if item[0] in ends:
+                    end = item if end is None else ()
+                elif item[0] == skip:
+                    break
+            else:
+                if end and end[1] == 1:
+                    rest = tuple(item for item in mono if item is not end)
+                    weights = linear.setdefault(rest, {})
+                    j = ends[end[0]]
+                    weights[j] = weights[j] + c if j in weights else c
+                    continue
+                term = _constant(c)
+                for x, n in mono:
+                    term = _mul(term, _power(values.get(x, EVERYTHING), n))
+                lo, hi = _down(lo + term[0]), _up(hi + term[1])
+        for rest, weights in linear.items():
+            form = self._form(weights)
+            for x, n in rest:
+                form = _mul(form, _power(values.get(x, EVERYTHING), n))
+            lo, hi = _down(lo + form[0]), _up(hi + form[1])
+        return lo, hi
+
+    def _form(self, weights: dict[int, Fraction]) -> Interval:
+        """The bounds of the sum of ``weights[j]`` times end time j: each
+        duration i weighs the sum of the weights from i on."""
+        lo = hi = 0.0
+        total = Fraction(0)
+        ordered = sorted(weights, reverse=True)
+        for k, j in enumerate(ordered):
+            total += weights[j]
+            if not total:
+                continue
+            c = _constant(total)
+            for i in range(ordered[k + 1] + 1 if k + 1 < len(ordered) else 0, j + 1):
+                d = _mul(c, self.values.get(self.durations[i], EVERYTHING))
+                lo, hi = _down(lo + d[0]), _up(hi + d[1])
+        return lo, hi
+
+    def narrow(self, constraint) -> int | None:
+        """Tighten the bounds of each variable of the linear ``constraint``
+        by the others'; the reasons of a conflict if it leaves none."""
+        p, op, reasons = constraint
+        for mono, c in p.items():
+            if not mono:
+                continue
+            x = mono[0][0]
+            rest = self.poly(p, skip=x)            # c*x + rest op 0
+            target = ((-INF, -rest[0]) if op == LE else (-rest[1], -rest[0]) if op == EQ
+                      else (-rest[1], INF))
+            value = _divide(target, _constant(c))
+            old = self.get(x)
+            lo, hi = max(old[0], value[0]), min(old[1], value[1])
+            if (lo, hi) == old:
+                continue
+            why = reasons | self.why_all(p)
+            if lo > hi:
+                return why
+            self.set(x, (lo, hi), why)
+        return None
+
+    def linear(self, constraints) -> int | None:
+        """Bounds of the free variables from their linear constraints, tightened
+        a few rounds; the reasons of a conflict if there is one."""
+        for _ in range(ROUNDS):
+            before = dict(self.values)
+            for c in constraints:
+                found = self.narrow(c)
+                if found is not None:
+                    return found
+            if before == self.values:
+                break
+        return None
+
+
+
+def _end_times(checks, defined: set[str]) -> list[str]:
+    """The free end times, in the order of their steps."""
+    found = {x for p, *_ in checks for x in P.variables(p)
+             if x.startswith("tend(") and x[5:-1].isdigit() and x not in defined}
+    return sorted(found, key=lambda x: int(x[5:-1]))
+
+
+def _definition(x: str, p: RationalPoly, bounds: _Bounds) -> tuple[Interval | None, int]:
+    """The bounds of ``x`` from its definition ``p = 0`` (as the numerical
+    method solves it: linear in x, or x^2 + r), with the reasons of what it
+    reads; None if no value satisfies it."""
+    reasons = bounds.why_all(p)
+    linear: RationalPoly = {}
+    rest: RationalPoly = {}
+    square = None
+    for mono, c in p.items():
+        power = dict(mono).get(x, 0)
+        if power == 0:
+            rest[mono] = c
+        elif power == 1:
+            linear[tuple(item for item in mono if item[0] != x)] = c
+        elif mono == ((x, 2),) and square is None:
+            square = c
+        else:
+            return EVERYTHING, reasons
+    r = bounds.poly(rest)
+    if square is not None:
+        if linear:
+            return EVERYTHING, reasons
+        value = _divide((-r[1], -r[0]), _constant(square))       # x^2
+        if value[1] < 0:
+            return None, reasons
+        root = _up(math.sqrt(value[1])) if value[1] < INF else INF
+        return (-root, root), reasons
+    return _divide((-r[1], -r[0]), bounds.poly(linear)), reasons
+
+
+def _possible(value: Interval, op: str) -> bool:
+    """Whether ``value op 0`` holds somewhere in the interval."""
+    if op == EQ:
+        return value[0] <= 0 <= value[1]
+    return value[0] <= 0 if op == LE else value[1] >= 0
+
+
+def _down(x: float) -> float:
+    """The float below a rounded result; a sum or a product by 0 that is 0
+    is exact (x + y rounds to 0 only where y = -x)."""
+    return x if x == 0.0 else math.nextafter(x, -INF)
+
+
+def _up(x: float) -> float:
+    return x if x == 0.0 else math.nextafter(x, INF)
+
+
+def _constant(c: Fraction) -> Interval:
+    """An interval around the rational ``c`` (a point where it is a float)."""
+    if c.denominator == 1 and abs(c.numerator) < 2 ** 53:
+        f = float(c.numerator)
+        return f, f
+    f = float(c)
+    return math.nextafter(f, -INF), math.nextafter(f, INF)
+
+
+def _mul(a: Interval, b: Interval) -> Interval:
+    """a * b; 0 times an unbounded end is 0, as the intervals hold real numbers
+    only, and a product that underflows to 0 is moved out like any other."""
+    a0, a1 = a
+    b0, b1 = b
+    if (a0 == 0.0 and a1 == 0.0) or (b0 == 0.0 and b1 == 0.0):
+        return 0.0, 0.0
+    lo, hi = INF, -INF
+    for x in (a0, a1):
+        for y in (b0, b1):
+            if x == 0.0 or y == 0.0:
+                lo, hi = min(lo, 0.0), max(hi, 0.0)
+            else:
+                p = x * y
+                lo, hi = min(lo, math.nextafter(p, -INF)), max(hi, math.nextafter(p, INF))
+    return lo, hi
+
+
+def _power(a: Interval, n: int) -> Interval:
+    if n == 1:
+        return a
+    lo, hi = a
+    if n % 2 == 0:
+        if lo >= 0:
+            return _pow(lo, n, -INF), _pow(hi, n, INF)
+        if hi <= 0:
+            return _pow(hi, n, -INF), _pow(lo, n, INF)
+        return 0.0, _pow(max(-lo, hi), n, INF)
+    out = a
+    for _ in range(n - 1):
+        out = _mul(out, a)
+    return out
+
+
+def _pow(x: float, n: int, towards: float) -> float:
+    """|x| ** n (n even), moved out towards ``towards`` (the power of 0 is
+    exact, the others may underflow to 0), infinite where it overflows."""
+    if x == 0.0:
+        return 0.0
+    try:
+        return max(0.0, math.nextafter(abs(x) ** n, towards))
+    except OverflowError:
+        return INF
+
+
+def _divide(a: Interval, b: Interval) -> Interval:
+    """a / b; everything where b may be 0."""
+    if b[0] <= 0 <= b[1]:
+        return EVERYTHING
+    return _mul(a, (_down(1 / b[1]), _up(1 / b[0])))
+
+
+def _call(op: str, a: Interval) -> Interval | None:
+    """Bounds of ``op`` (a call, casplan/solve/polynomial.py) on ``a``; None
+    where it has no value. The library's exp and log are within an ulp, so
+    their ends are moved out by two."""
+    lo, hi = a
+    if op in ("sin", "cos"):
+        return -1.0, 1.0
+    if op == "exp":
+        return max(0.0, _down(_down(math.exp(lo)))) if lo < 709 else _down(_down(math.exp(709.0))), \
+            _up(_up(math.exp(hi))) if hi < 709 else INF
+    if op == "log":
+        if hi <= 0:
+            return None
+        return -INF if lo <= 0 else _down(_down(math.log(lo))), _up(_up(math.log(hi)))
+    return EVERYTHING

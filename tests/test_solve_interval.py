@@ -1,0 +1,109 @@
+"""solve/interval.py: refutations of residual systems by interval bounds, which
+must never refute a system that has a solution, and agree with the numerical
+method (solve/numeric.py) on the real checks of a benchmark run."""
+from fractions import Fraction
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from casplan.solve import interval, nonlinear, numeric
+from casplan.solve import polynomial as P
+from casplan.solve.system import EQ, GE, LE, System, all_reasons
+from tests.helpers import solve
+
+
+def test_a_square_out_of_reach_is_refuted_with_its_reasons_only():
+    """x in [1, 2], y = x^2 (a definition), y >= 5: no solution, and the
+    conflict names those four constraints, not t >= 0 beside them."""
+    x, y, t = P.variable("x"), P.variable("y"), P.variable("t")
+    system = System()
+    system.add(P.add(x, P.constant(-1)), GE, 1)
+    system.add(P.add(x, P.constant(-2)), LE, 2)
+    system.add(P.add(y, P.mul(x, x), Fraction(-1)), EQ, 4, "y")
+    system.add(P.add(y, P.constant(-5)), GE, 8)
+    system.add(P.add(P.mul(t, x), P.constant(-1)), GE, 16)
+    system.add(t, GE, 32)
+    assert interval.refute(system.reduce().constraints) == 1 | 2 | 4 | 8
+
+
+def test_durations_bound_what_the_end_times_alone_do_not():
+    """d = (tend(1) - tend(0)) * v^2 with v in [0, 1] and the step at most 2
+    long cannot reach 3, though tend(0) and tend(1) are unbounded each; it
+    can reach 2."""
+    v, d, w = P.variable("v"), P.variable("d"), P.variable("w")
+    dt = P.linear({"tend(1)": Fraction(1), "tend(0)": Fraction(-1)})
+
+    def residual(reach: int):
+        system = System()
+        system.add(P.variable("tend(0)"), GE, 1)
+        system.add(P.add(dt, P.constant(-2)), LE, 2)
+        system.add(v, GE, 4)
+        system.add(P.add(v, P.constant(-1)), LE, 8)
+        system.add(P.add(w, P.mul(v, v), Fraction(-1)), EQ, 16, "w")
+        system.add(P.add(d, P.mul(dt, w), Fraction(-1)), EQ, 32, "d")
+        system.add(P.add(d, P.constant(-reach)), GE, 64)
+        return system.reduce().constraints
+
+    assert interval.refute(residual(3)) == 127
+    assert interval.refute(residual(2)) is None
+
+
+coefficient = st.fractions(min_value=-20, max_value=20, max_denominator=50)
+point = st.fractions(min_value=-3, max_value=3, max_denominator=7)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.tuples(coefficient, st.integers(0, 3), st.integers(0, 2)), min_size=1, max_size=5),
+       point, point, st.fractions(0, 2, max_denominator=9), st.sampled_from([EQ, GE, LE]))
+def test_a_system_with_a_solution_is_never_refuted(terms, x0, y0, width, op):
+    """Whatever the polynomial p, with x bounded around x0 and y defined
+    from it (y = x^2 + y0 - x0^2, as a sub-step state is from the step's
+    duration), ``p op p(x0, y0)`` is never refuted: the bounds round
+    outward, never in."""
+    x, y = P.variable("x"), P.variable("y")
+    p: dict = {}
+    for c, i, j in terms:
+        p = P.add(p, P.mul(P.power(x, i), P.power(y, j)), c)
+    value = P.evaluate(p, {"x": x0, "y": y0})
+    system = System()
+    system.add(P.add(x, P.constant(-(x0 - width))), GE, 1)
+    system.add(P.add(x, P.constant(-(x0 + width))), LE, 2)
+    # y is defined from x, as a sub-step state is from the step's duration
+    system.add(P.add(y, P.add(P.mul(x, x), P.constant(y0 - x0 * x0)), Fraction(-1)), EQ, 4, "y")
+    system.add(P.add(p, P.constant(-value)), op, 8)
+    residual = system.reduce()
+    assert interval.refute(residual.constraints) is None
+
+
+@pytest.mark.shared
+def test_refutations_agree_with_the_numerical_method_on_real_checks(monkeypatch):
+    """Every residual that the bounds refute in the car with drag (horizons
+    up to 4) is one the numerical method fails on too, and so is the part of
+    it that the conflict names; the stalled descents (numeric.PATIENCE) give
+    the same verdicts as descents run to the end."""
+    seen = []
+
+    def recording(constraints):
+        seen.append(constraints)
+        return refute(constraints)
+
+    refute = interval.refute
+    monkeypatch.setattr(nonlinear, "refute", recording)
+    task, result = solve("car-nonlinear", "p01", max_steps=4)
+    assert result.status == "bound"
+    refuted = 0
+    for constraints in seen:
+        start = nonlinear._solve_linear([c for c in constraints if P.degree(c[0]) <= 1]) or {}
+        found = numeric.solve(constraints, start, 1e-3)
+        conflict = refute(constraints)
+        if conflict is None:
+            monkeypatch.setattr(numeric, "PATIENCE", numeric.ITERATIONS)
+            assert (numeric.solve(constraints, start, 1e-3) is None) == (found is None)
+            monkeypatch.undo()
+            continue
+        refuted += 1
+        assert found is None and conflict & ~all_reasons(constraints) == 0
+        named = [c for c in constraints if c[2] & ~conflict == 0]
+        assert numeric.solve(named, start, 1e-3) is None
+    assert refuted >= 5 and len(seen) > refuted
