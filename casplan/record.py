@@ -8,8 +8,9 @@ of fields. Type checkers see it as a dataclass (``dataclass_transform``).
 
 It exists for start-up time: ``dataclass`` compiles four or five methods per
 class (and builds slotted classes twice) when the class is defined, where
-``record`` compiles only ``__init__``, when the first instance is made, and
-shares the other methods. With plain dataclasses ``casplan plan
+``record`` compiles only ``__init__``, when the first instance is made, shares
+the other methods, and adds them to the class itself (only a slotted class is
+made again). With plain dataclasses ``casplan plan
 examples/generator`` started 1.44 to 1.54 times as slowly (medians of 20
 interleaved runs); with ``record`` it is as fast as with the code templates
 this module once used.
@@ -67,39 +68,47 @@ def as_dict(instance) -> dict[str, Any]:
 
 def _make(cls, frozen: bool, slots: bool, eq: bool) -> type:
     names = tuple(cls.__dict__.get("__annotations__", {}))
-    # defaults live in __init__; a slotted class cannot also keep them as class attributes
-    attributes = {k: v for k, v in cls.__dict__.items()
-                  if k not in ("__dict__", "__weakref__") and not (k in names and slots)
-                  and not isinstance(v, _Factory)}
-    made: list[type] = []
+    defaults = {name: cls.__dict__[name] for name in names if name in cls.__dict__}
+    methods: dict[str, Any] = {"_fields": names, "__match_args__": names}
 
     def __init__(self, *args, **kwargs):
         """Compiled at the first instance: a run makes instances of only some classes."""
-        made[0].__init__ = _init(cls, names, frozen, "__post_init__" in cls.__dict__)
-        made[0].__init__(self, *args, **kwargs)
+        made.__init__ = _init(cls.__name__, names, defaults, frozen, "__post_init__" in cls.__dict__)
+        made.__init__(self, *args, **kwargs)
 
-    attributes.update(_fields=names, __match_args__=names, __init__=__init__)
-    attributes.setdefault("__repr__", _repr)
+    methods["__init__"] = __init__
+    if "__repr__" not in cls.__dict__:
+        methods["__repr__"] = _repr
     if eq:
-        attributes["__eq__"], attributes["__hash__"] = _comparison(names, frozen)
+        methods["__eq__"], methods["__hash__"] = _comparison(names, frozen)
     if frozen:
-        attributes.update(__setattr__=_frozen_setattr, __delattr__=_frozen_delattr)
+        methods.update(__setattr__=_frozen_setattr, __delattr__=_frozen_delattr)
     if slots:
-        attributes["__slots__"] = names
-    made.append(type(cls)(cls.__name__, cls.__bases__, attributes))
-    return made[0]
+        # __slots__ must be there when the class is made: make it again, without
+        # the fields' defaults as class attributes (they live in __init__)
+        attributes = {k: v for k, v in cls.__dict__.items()
+                      if k not in ("__dict__", "__weakref__") and k not in names}
+        made = type(cls)(cls.__name__, cls.__bases__, {**attributes, **methods, "__slots__": names})
+        return made
+    made = cls
+    for name, default in defaults.items():
+        if isinstance(default, _Factory):
+            delattr(cls, name)
+    for name, value in methods.items():
+        setattr(cls, name, value)
+    return made
 
 
 _MISSING = object()
 
 
-def _init(cls, names: tuple[str, ...], frozen: bool, post: bool):
+def _init(class_name: str, names: tuple[str, ...], defaults: dict[str, Any], frozen: bool, post: bool):
     """``__init__(self, *names)`` compiled from source, as dataclass makes it;
     a default is a default argument, a factory's is called for ``_MISSING``."""
     namespace: dict[str, Any] = {"_MISSING": _MISSING, "_set": object.__setattr__}
     params, body = [], []
     for name in names:
-        default = cls.__dict__.get(name, _MISSING)
+        default = defaults.get(name, _MISSING)
         value = name
         if isinstance(default, _Factory):
             namespace[f"_make_{name}"] = default.make
@@ -109,7 +118,7 @@ def _init(cls, names: tuple[str, ...], frozen: bool, post: bool):
             namespace[f"_default_{name}"] = default
             params.append(f"{name}=_default_{name}")
         elif params and "=" in params[-1]:
-            raise TypeError(f"{cls.__name__}: field {name} without a default follows one with a default")
+            raise TypeError(f"{class_name}: field {name} without a default follows one with a default")
         else:
             params.append(name)
         body.append(f"    _set(self, {name!r}, {value})" if frozen else f"    self.{name} = {value}")

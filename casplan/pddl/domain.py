@@ -4,11 +4,9 @@ from __future__ import annotations
 from typing import Callable
 
 from .ast import Domain
-from .declarations import declared_types, object_list, signatures
-from .durative import durative_action
-from .operators import constraint, instant
+from .declarations import Symbols, declared_types, object_list, signatures
+from .operators import constraint, durative_action, instant
 from .reader import Document, SList
-from .symbols import Symbols
 from .syntax import (Warnings, error, expect_sym, found, ignore_trailing, keyed_sections,
                      read_sections, section_items)
 

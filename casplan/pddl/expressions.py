@@ -7,9 +7,8 @@ from ..errors import UnsupportedError
 from ..expr import (ARITHMETIC, COMPARISONS, FUNCTIONS, MAX_EXPONENT, TRUE, Compare, Condition,
                     DurationVar, Equal, Expr, Not, Num, Op, Quantified, in_range, make_and, make_or,
                     numbers_of, out_of_range, rough, simplify)
-from .declarations import parameters
+from .declarations import Symbols, parameters
 from .reader import Node, SList, Sym
-from .symbols import Symbols
 from .syntax import (CONNECTIVES, DURATION_VAR, UNSUPPORTED, check_args, declared, error,
                      expect_list, expect_sym, found, head_of, is_number, number)
 

@@ -7,11 +7,10 @@ from ..errors import warn
 from ..expr import TRUE, Num, simplify
 from .ast import (AddEffect, DeleteEffect, Domain, Metric, NumericEffect, Problem,
                   TimedLiteral)
-from .declarations import object_list
+from .declarations import Symbols, object_list
 from .operators import constraint
 from .expressions import read_condition, read_expr
 from .reader import Document, Node, SList, Sym
-from .symbols import Symbols
 from .syntax import (Warnings, check_args, declared, error, expect_list, expect_name,
                      expect_sym, found, head_of, ignore_trailing, is_number, keyed_sections,
                      number, read_sections, section_items, typo_of)

@@ -15,17 +15,15 @@ would be validated as if it were the plan the user meant.
 from __future__ import annotations
 
 import os
-import re
 
 from ..errors import CasplanError, warn
 from ..pddl.reader import MAX_NAME, read_source, shown_path
+from ..pddl.syntax import NUMBER
 from ..plan import Plan, PlanStep
 from ..semantics import VAL, Semantics
 from ..expr import decimal
 from ..task.model import DurativeAction, Task
 
-_NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
-_END = re.compile(rf"\s*(?P<time>{_NUMBER.pattern})\s*:\s*(?P<mark>@PlanEND)\s*", re.IGNORECASE)
 
 
 def read_plan(source: str | os.PathLike, task: Task, name: str | None = None,
@@ -60,7 +58,7 @@ def _steps(text: str, name: str, task: Task, semantics: Semantics) -> Plan:
         if end is not None:
             raise CasplanError("nothing may follow the end of the plan (@PlanEND)",
                                f"{name}:{number}:{len(content) - len(content.lstrip()) + 1}")
-        marked = _END.fullmatch(content)
+        marked = _end_line(content)
         if marked is None:
             steps.append(_read_step(content, number, name, task))
         else:
@@ -68,18 +66,28 @@ def _steps(text: str, name: str, task: Task, semantics: Semantics) -> Plan:
     return Plan(tuple(steps), end)
 
 
-def _end(marked: re.Match, semantics: Semantics, where: str):
+def _end_line(content: str) -> tuple[str, int, int] | None:
+    """The time of an end line ``T: @PlanEND`` (in any case) and the columns
+    where the time and the mark start; None for any other line."""
+    time, colon, mark = content.partition(":")
+    if not colon or mark.strip().lower() != "@planend" or not NUMBER.fullmatch(time.strip()):
+        return None
+    return time.strip(), len(time) - len(time.lstrip()) + 1, len(time) + len(mark) - len(mark.lstrip()) + 2
+
+
+def _end(marked: tuple[str, int, int], semantics: Semantics, where: str):
     """The time of an end line ``T: @PlanEND``, if ``semantics`` allows one."""
+    time, time_column, mark_column = marked
     if not semantics.end_by_waiting:
         raise CasplanError(f"the plan states its end (@PlanEND), which --semantics "
                            f"{semantics.name} does not allow: a plan ends at its last "
                            "happening (use --semantics exact for plans that end by waiting)",
-                           f"{where}:{marked.start('mark') + 1}")
+                           f"{where}:{mark_column}")
     try:
-        return decimal(marked["time"])
+        return decimal(time)
     except ValueError as problem:
-        raise CasplanError(f"the time {marked['time'][:30]} is {problem}",
-                           f"{where}:{marked.start('time') + 1}") from None
+        raise CasplanError(f"the time {time[:30]} is {problem}",
+                           f"{where}:{time_column}") from None
 
 
 def _looks_like_text(source: str) -> bool:
@@ -146,7 +154,7 @@ def _fields(line: str) -> tuple[tuple[str, int], tuple[str, int], tuple[str | No
     left to right, in time linear in the line (a regular expression with two
     ways to match white space can backtrack for minutes on a long line)."""
     at = _skip(line, 0)
-    time = _NUMBER.match(line, at)
+    time = NUMBER.match(line, at)
     if time is None:
         if line[at:at + 7].lower() == "(define":
             raise _Malformed("this is a PDDL file, not a plan (the plan file comes after the "
@@ -169,7 +177,7 @@ def _fields(line: str) -> tuple[tuple[str, int], tuple[str, int], tuple[str | No
     duration: tuple[str | None, int] = (None, close + 1)
     at = _skip(line, close + 1)
     if line.startswith("[", at):
-        number = _NUMBER.match(line, _skip(line, at + 1))
+        number = NUMBER.match(line, _skip(line, at + 1))
         end = _skip(line, number.end()) if number else at
         if number is None or not line.startswith("]", end):
             raise _Malformed("expected the duration as '[NUMBER]'", at)
