@@ -1,6 +1,7 @@
 """The ground hybrid task and how to get one from PDDL+ files."""
 from __future__ import annotations
 
+from ..pddl.parser import parse_domain, parse_problem
 from .analysis import classify_fluents
 from .ground import ground
 from .model import Task
@@ -8,7 +9,6 @@ from .model import Task
 
 def load_task(domain_file: str, problem_file: str) -> Task:
     """Read, parse, ground and analyse a domain/problem pair (CasplanError on bad input)."""
-    from ..pddl.parser import parse_domain, parse_problem
     domain = parse_domain(str(domain_file))
     problem = parse_problem(str(problem_file), domain)
     task = ground(domain, problem)
