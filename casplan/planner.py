@@ -249,6 +249,7 @@ class _Search:
                                              slack=self.semantics.slack,
                                              end_by_waiting=self.semantics.end_by_waiting,
                                              val_triggers=self.semantics.val_triggers,
+                                             open_intervals=self.semantics.open_intervals,
                                              symmetry=options.symmetry,
                                              idle_tail=options.steps is not None or options.step > 1))
         self.times["encode"] = time.perf_counter() - started

@@ -24,7 +24,9 @@ validator all take.
   last happening until a time ``T`` (its last line ``T: @PlanEND``) at which
   the goal holds, in the state that the processes and events reach by then.
   The events enabled in the initial state fire at time 0, before the plan's
-  first happening.
+  first happening. A process runs on the open interval where its condition
+  holds: one whose strict comparison sits on its bound at an instant and holds
+  right after it runs from that instant (``open_intervals``).
 
 Both keep time continuous.
 """
@@ -47,10 +49,11 @@ class Semantics:
     end_by_waiting: bool         # a plan may end after its last happening, at @PlanEND
     initial_events: bool         # events enabled in the initial state fire (or forbid plans)
     val_triggers: bool           # after a happening, only what VAL's Events.cpp offers
+    open_intervals: bool         # a process runs while its condition holds after an instant
 
 
-VAL = Semantics("val", Fraction(1, 10_000), 0.01, False, False, False, True)
-EXACT = Semantics("exact", Fraction(0), 0.0, True, True, True, False)
+VAL = Semantics("val", Fraction(1, 10_000), 0.01, False, False, False, True, False)
+EXACT = Semantics("exact", Fraction(0), 0.0, True, True, True, False, True)
 SEMANTICS = {s.name: s for s in (VAL, EXACT)}
 
 

@@ -127,6 +127,21 @@ def test_the_planner_keeps_strict_comparisons_strict_and_fires_initial_events():
     assert [s.name for s in drained.plan.steps] == ["fill", "drain"]
 
 
+def test_under_exact_a_process_starts_where_its_condition_starts_to_hold():
+    """follow starts where grow's flow reaches x = 2, refill right after open
+    (its strict level < 10 sits on the bound at that instant): a plan each,
+    where the encoding used to allow neither and answered "no plan". Both
+    need the process's open interval; a goal that holds only strictly past
+    where grow stops stays without a plan."""
+    for problem in ("", "-refill"):
+        task = task_of("follow", problem)
+        found = plan(task, PlannerOptions(semantics="exact", max_steps=4))
+        assert found.status == "plan", (problem, found.message)
+        assert validate(task, found.plan, 0.01, EXACT).valid
+    never = plan(task_of("follow", "-never"), PlannerOptions(semantics="exact", max_steps=5))
+    assert (never.status, never.message) == ("bound", "no plan with at most 5 steps")
+
+
 def test_under_val_an_event_enabled_at_0_leaves_the_empty_plan_or_none(tmp_path, capsys):
     refused = plan(task_of("alarm"), PlannerOptions(max_steps=3))
     assert (refused.status, refused.plan, refused.progress) == ("bound", None, [])

@@ -93,6 +93,9 @@
 %                            the end
 %   falsifier(X,J,L,Lc)      the same for its negation
 %   falsifier_exact(X,J,L)   its negation without the validator's slack
+%   open_true(X,J,S)         exact semantics: J is strict, S the same comparison
+%                            of the sum of a step's end values with twice its
+%                            bound; open_false(X,J,S): likewise its negation
 %   edge(X,J,L,F)            half-space J holds (L), is false (F), closed at
 %                            its bound without the slack
 % Continuous change (casplan/encode/flows.py):
@@ -155,6 +158,7 @@
 %                            having been false until then
 %   moves(X,J,t)             a fluent of half-space J of X changes along step t
 %   final_false(E,J,t)       after the last happening E stays off by half-space J
+%   end_sum(S,t)             the sum of step t's end values meets S (open_true)
 %   zero(t)                  step t takes no time
 %   planned(t)               an action, snap action or timed literal in step t
 %   happened(t)              step t ends with a happening
@@ -405,8 +409,21 @@ settled(t) :- idle(t), settled(T0), T0 = t-1.
 % of a step and as its closure Lc at the end; falsifier(X,J,L,Lc): likewise for
 % its negation. (Their bounds are where the validator sees them switch.)
 1 { active(P,t) ; is_false(P,J,t) : falsifier(P,J,_,_) } 1 :- process(P), enabled(P,t).
-need(L,initial,t) :- active(P,t), process(P), numcond(P,_,L,_).
+need(L,initial,t) :- active(P,t), process(P), numcond(P,J,L,_), not open_true(P,J,_).
 need(Lc,final,t) :- active(P,t), process(P), numcond(P,_,_,Lc).
+% Under exact semantics a process runs on the open interval between the ends of
+% a step: a strict half-space J (or a strict negation, for is_false) may sit on
+% its bound at one end, not at both. It holds closed at both ends, and strictly
+% for the sum of the two end values (open_true(X,J,S), open_false(X,J,S): S
+% compares that sum with twice the bound); with linear change that is the
+% condition throughout the open interval, and at one instant the condition there.
+need(Lc,initial,t) :- active(P,t), process(P), numcond(P,J,_,Lc), open_true(P,J,_).
+end_sum(S,t) :- active(P,t), process(P), open_true(P,_,S).
+need(Lc,initial,t) :- is_false(P,J,t), falsifier(P,J,_,Lc), open_false(P,J,_).
+need(Lc,final,t) :- is_false(P,J,t), falsifier(P,J,_,Lc), open_false(P,J,_).
+end_sum(S,t) :- is_false(P,J,t), open_false(P,J,S).
+&sum{ P/Q*v_initial(N,t) : coef(S,N,P,Q); P/Q*v_final(N,t) : coef(S,N,P,Q) } <= R/W :- end_sum(S,t), lin(S,le,R,W).
+&sum{ P/Q*v_initial(N,t) : coef(S,N,P,Q); P/Q*v_final(N,t) : coef(S,N,P,Q) } >= R/W :- end_sum(S,t), lin(S,ge,R,W).
 % Along a flow the validator judges a comparison that changes exactly, without
 % the slack (casplan/validate/search.py): where a fluent of half-space J moves
 % in step t, a process active there holds J at the end of the step without
@@ -414,15 +431,15 @@ need(Lc,final,t) :- active(P,t), process(P), numcond(P,_,_,Lc).
 moves(X,J,t) :- edge(X,J,L,_), coef(L,N,_,_), ab(N,t), not zero(t).
 moves(X,J,t) :- edge(X,J,L,_), coef(L,A,_,_), reads(A,N), ab(N,t), not zero(t).
 need(L,final,t) :- active(P,t), process(P), moves(P,J,t), edge(P,J,L,_).
-need(L,initial,t) :- is_false(X,J,t), falsifier(X,J,L,_), not stopped(X,t).
+need(L,initial,t) :- is_false(X,J,t), falsifier(X,J,L,_), not stopped(X,t), not open_false(X,J,_).
 % The validator judges a condition exactly where it changes along a flow, and
 % with its slack at happenings: a process that stays off until the end of the
 % step needs its condition false exactly (falsifier_exact(P,J,L)) there, and
 % so at the start of a step that begins where the process stopped by itself
 % (stopped: no planned happening at that instant).
 stopped(P,t) :- process(P), active(P,T0), not active(P,t), not planned(T0), T0 = t-1.
-need(L,initial,t) :- is_false(P,J,t), stopped(P,t), falsifier_exact(P,J,L).
-need(L,final,t) :- is_false(P,J,t), process(P), falsifier_exact(P,J,L).
+need(L,initial,t) :- is_false(P,J,t), stopped(P,t), falsifier_exact(P,J,L), not open_false(P,J,_).
+need(L,final,t) :- is_false(P,J,t), process(P), falsifier_exact(P,J,L), not open_false(P,J,_).
 
 1 { occurs(E,t) ; is_false(E,J,t) : falsifier(E,J,_,_) } 1 :- event(E), enabled(E,t).
 % an event that would start a cascade firing it again at once (casplan/encode/

@@ -325,10 +325,14 @@ class ConditionFacts:
             return [(term, forms[0])]
         return [(f"piece({term},{k})", form) for k, form in enumerate(forms, 1)]
 
-    def must(self, term: str, literals: list[Literal]) -> bool:
+    def must(self, term: str, literals: list[Literal], open_intervals: bool = False) -> bool:
         """Facts for the conjunctive condition of a process or event ``term``: its
         Boolean part ``must(X,C)`` and its half-spaces ``numcond(X,J,L,Lc)`` and
-        ``falsifier(X,J,L,Lc)``. False when the condition can never hold."""
+        ``falsifier(X,J,L,Lc)``. False when the condition can never hold.
+        ``open_intervals`` (a process under exact semantics): also
+        ``open_true(X,J,S)`` and ``open_false(X,J,S)`` for a strict half-space
+        and a strict negation, S the same comparison of the sum of a step's two
+        end values with twice the bound (base.lp, processes)."""
         booleans: list[tuple[Atom, bool]] = []
         halves: list[Switch] = []
         for lit in literals:
@@ -350,4 +354,11 @@ class ConditionFacts:
             self.lines.append(f"falsifier({term},{j},{self.lin(half.false)},{self.lin(half.false_closed)}).")
             self.lines.append(f"falsifier_exact({term},{j},{self.lin(half.false_exact)}).")
             self.lines.append(f"edge({term},{j},{self.lin(half.edge)},{self.lin(half.false_edge)}).")
+            if open_intervals:
+                for name, strict, closed in (("open_true", half.true, half.true_closed),
+                                             ("open_false", half.false, half.false_closed)):
+                    if strict != closed:
+                        both = Linear(closed.coeffs, closed.op,
+                                      2 * closed.bound + (strict.bound - closed.bound))
+                        self.lines.append(f"{name}({term},{j},{self.lin(both, plain=True)}).")
         return True

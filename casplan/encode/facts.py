@@ -46,7 +46,8 @@ class Options:
     ``margin``: how far a strict requirement stays from its bound;
     ``end_by_waiting``: the plan may end by waiting after its last happening;
     ``val_triggers``: changes to two instances of a function that a process or
-    event compares interfere (all as casplan/semantics.py has them)."""
+    event compares interfere; ``open_intervals``: a process is active on the
+    open interval of a step (all as casplan/semantics.py has them)."""
     variant: str = "basic"
     separation: Fraction = Fraction(1, 100)
     slack: Fraction = Fraction(1, 10_000)
@@ -55,6 +56,7 @@ class Options:
     idle_tail: bool = False      # plans may end before the last step
     end_by_waiting: bool = False
     val_triggers: bool = True
+    open_intervals: bool = False
 
 
 @record
@@ -228,7 +230,7 @@ class _FactWriter:
         self.lines.append("% processes")
         for p in self.task.processes:
             for term, literals in self.parts(p):
-                if self.conds.must(term, literals):
+                if self.conds.must(term, literals, self.options.open_intervals):
                     self.lines.append(f"process({term}).")
                     self.sources[term] = p.rates
                     self.locations[term] = self.locations[self.current]
