@@ -41,10 +41,18 @@ class IncrementalSolver:
         # theory while a control still refers to it can crash the process at exit
         self.control = clingo.Control(["--warn=none", *arguments])
         self.theory = ClingoLPXTheory()
+        derived = encoding.conditions.derive.by_ident
+        nonlinear = bool(encoding.flows.nonlinear or derived)
+        if not nonlinear:
+            # a bound the search asserts on a variable or row makes the bounds on
+            # it that contradict it false at once, instead of each being found by
+            # a simplex conflict: far fewer pivots where the simplex takes all
+            # the time; where the non-linear theory checks the answers, it only
+            # moves the search to other answers to check
+            self.theory.configure("propagate-conflicts", "yes")
         self.theory.register(self.control)
         self.nonlinear = self.approximation = None
-        derived = encoding.conditions.derive.by_ident
-        if encoding.flows.nonlinear or derived:
+        if nonlinear:
             # lazy: the non-linear theory's modules take 10 ms to import, and linear tasks never need them
             from .nonlinear import NonlinearTheory
             if encoding.flows.approximate:
