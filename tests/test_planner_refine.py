@@ -5,12 +5,13 @@ from fractions import Fraction
 import pytest
 
 from casplan.encode.facts import encode
-from casplan.refine.answer import decode, timed_plan
+from casplan.refine.answer import Decoded, Step, decode, timed_plan
 from casplan.refine.expansion import POINTS, refinement
 from casplan.solve.lpx import IncrementalSolver
 from casplan.expr import Compare, num
+from casplan.validate import read_plan, validate
 from casplan.validate.report import Report
-from tests.helpers import FUEL, generator_task
+from tests.helpers import FUEL, assert_valid, generator_task, solve, task_of
 
 
 def first_answer(solver, horizon):
@@ -99,3 +100,41 @@ def test_an_answer_decodes_into_steps_happenings_and_copies():
     assert {(str(c.term), c.start) for c in decoded.copies} == starts
     plan = timed_plan(encoding, decoded)
     assert sorted(s.name for s in plan) == ["generate gen", "refuel gen tank1", "refuel gen tank2"]
+
+
+@pytest.mark.shared
+def test_a_slow_flow_crosses_its_bound_where_the_validator_sees_it():
+    """coop-robots p08: a battery drains at 0.00625 per time unit, so VAL's 1e-4
+    slack at a switching bound is 0.016 time units of driving. The encoding
+    must end the drive where the validator does (exactly at the bound), or the
+    candidates miss the room by a little and the checkpoints that follow change
+    nothing (it spun through 100+ of them and five abandoned horizons)."""
+    task, result = solve("coop-robots", "p08")
+    assert_valid(task, result)
+    assert result.refinements["checkpoint"] == 0 and result.refinements["forbid"] == 0
+
+
+AGILE_CANDIDATE = """6.564582661404954: (accelerate)
+6.575582661394094: (steer_left)
+22.44758266140501: (decelerate)
+38.319582661423524: (steer_left)
+"""
+
+
+@pytest.mark.shared
+def test_an_invariant_false_from_a_step_start_gets_a_checkpoint_inside_the_step():
+    """agile-robot p01 (a candidate of 4 steps): steering left from y = 0.008 with
+    the robot heading down takes y below 0 within VAL's 0.01 of ignored roots,
+    so the surface bound fails from the start of the step, at its boundary.
+    The validator's witness is inside the step, and the refinement checks the
+    invariant there (it forbade the candidate's happenings instead)."""
+    task = task_of("agile-robot")
+    report = validate(task, read_plan(AGILE_CANDIDATE, task), 0.01)
+    assert report.category == "invariant"
+    start, end = map(float, report.interval)
+    assert report.instant == pytest.approx(start) and start < report.witness < end
+    times = [Fraction(line.split(":")[0]) for line in AGILE_CANDIDATE.splitlines()]
+    steps = tuple(Step(i, a, b) for i, (a, b) in enumerate(zip([Fraction(0)] + times, times)))
+    step = refinement(encode(task), Decoded(steps, (), (), ()), report, 1)
+    assert step.kind == "checkpoint"
+    assert step.parts[1:] == [("expansion", [POINTS, 2])]

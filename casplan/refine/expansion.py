@@ -115,14 +115,15 @@ def refinement(encoding: Encoding, decoded: Decoded, report: Report, count: int,
     part = f"refinement_{count}"
     first = count * POINTS
     steps = decoded.steps
-    point = _invariant(encoding, report, steps)
-    if point is not None:
-        step, fraction, source = point
+    points, source = _invariant(encoding, report, steps)
+    if points:
         cond = encoding.conditions.condition(report.condition)
-        text = "\n".join(encoding.conditions.take_new()) + \
-            f"\ncheckpoint({first},{cond},{source},{rational(fraction)})."
+        text = "\n".join(encoding.conditions.take_new()) + "".join(
+            f"\ncheckpoint({first + k},{cond},{source},{rational(fraction)})."
+            for k, (_, fraction) in enumerate(points))
         return Refinement("checkpoint", f"#program {part}.\n{text}\n",
-                          [(part, []), ("expansion", [first, step])])
+                          [(part, [])] + [("expansion", [first + k, step])
+                                          for k, (step, _) in enumerate(points)])
     point = _unforeseen(encoding, report, steps)
     approximate = _approximate_steps(encoding, decoded)
     if point is not None and not (point[0] in approximate and _flow_error(point, seen)):
@@ -223,14 +224,21 @@ def _flow_error(point, seen: dict | None) -> bool:
 
 
 def _invariant(encoding: Encoding, report: Report, steps: tuple[Step, ...]):
-    """(step, fraction, source term) of an invariant that fails inside a step."""
+    """The (step, fraction) points inside steps where an invariant failed, and
+    its source term: the instant it became false and the validator's witness,
+    where it is false. The first instant is mostly where the candidate's flow
+    met the bound, and a checkpoint there alone only moves the crossing a
+    little; the witness is further in (or the only point inside a step, where
+    the invariant failed from a step's start on)."""
     if report.category != "invariant" or report.instant is None or report.condition is None:
-        return None
-    found = _inside(steps, Fraction(report.instant))
-    if found is None:
-        return None
+        return [], None
+    points = []
+    for instant in (report.instant, report.witness):
+        found = None if instant is None else _inside(steps, Fraction(instant))
+        if found is not None and found not in points:
+            points.append(found)
     source = encoding.terms.get((report.source or "").strip("()"), "invariant")
-    return (*found, source)
+    return points, source
 
 
 def _unforeseen(encoding: Encoding, report: Report, steps: tuple[Step, ...]):

@@ -59,7 +59,9 @@ class Report:
     ``time`` of the failing happening, the violated ``condition``, its
     ``source`` (action, event, invariant), the fluent values there (``state``)
     and, for a condition that fails between happenings, the ``interval`` checked
-    and the ``instant`` at which the condition first became false."""
+    and the ``instant`` at which the condition first became false, with a
+    ``witness``, an instant where it is false (where the planner's refinement
+    looks: the first instant may be just where the candidate crossed its bound)."""
     valid: bool
     category: str | None = None
     message: str = ""
@@ -70,6 +72,7 @@ class Report:
     metric: Fraction | float | None = None
     interval: tuple | None = None
     instant: float | None = None
+    witness: float | None = None
     trace: list[TraceEntry] = field(default_factory=list)
 
     @property

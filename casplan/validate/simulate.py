@@ -419,7 +419,8 @@ class Simulation:
                       f"{self.values_of(part, flow.at(t))}; checked on the interval from "
                       f"{format_time(self.time)} to {format_time(detected)}",
                       time=detected, condition=part, source=source,
-                      interval=(self.time, detected), instant=start + t, values=flow.at(t))
+                      interval=(self.time, detected), instant=start + t, witness=start + witness,
+                      values=flow.at(t))
 
     def invariants(self):
         for snap in self.running.values():
@@ -467,7 +468,7 @@ class Simulation:
                                      tuple(sorted(str(a) for a in self.atoms))))
 
     def fail(self, category: str, message: str, *, time=None, condition=None, source=None,
-             interval=None, instant=None, values=None) -> None:
+             interval=None, instant=None, witness=None, values=None) -> None:
         raise Failure(Report(False, category, message, self.time if time is None else time,
                              condition, source, dict(self.values if values is None else values),
-                             interval=interval, instant=instant))
+                             interval=interval, instant=instant, witness=witness))
