@@ -170,14 +170,20 @@ class _Bounds:
 
     def _form(self, weights: dict[int, Fraction]) -> Interval:
         """The bounds of the sum of ``weights[j]`` times end time j: each
-        duration i weighs the sum of the weights from i on."""
+        duration i weighs the sum of the weights from i on (mostly one
+        duration, as a step's length is tend(j) - tend(j - 1))."""
         lo = hi = 0.0
-        total = Fraction(0)
+        total = None
         ordered = sorted(weights, reverse=True)
         for k, j in enumerate(ordered):
-            total += weights[j]
-            if not total:
+            w = weights[j]
+            if total is None:
+                total = w
+            elif w.numerator == -total.numerator and w.denominator == total.denominator:
+                total = None                       # the weights from j on cancel
                 continue
+            else:
+                total = total + w
             c = _constant(total)
             for i in range(ordered[k + 1] + 1 if k + 1 < len(ordered) else 0, j + 1):
                 d = _mul(c, self.values.get(self.durations[i], EVERYTHING))
