@@ -121,7 +121,9 @@ def substitute(p: RationalPoly, x: str, q: RationalPoly) -> RationalPoly:
 def substitute_all(p: RationalPoly, values: Mapping[str, RationalPoly]) -> RationalPoly:
     """``p`` with every variable x of ``values`` replaced by ``values[x]``, in
     one pass (so no value may contain a variable of ``values``): one
-    substitution after the other copied the whole polynomial each time."""
+    substitution after the other copied the whole polynomial each time. A
+    value that is a number (mostly: a start value) scales the term, or drops
+    it where it is 0, without a product of polynomials."""
     out: RationalPoly = {}
     powers: dict[tuple[str, int], RationalPoly] = {}
     for m, c in p.items():
@@ -129,15 +131,29 @@ def substitute_all(p: RationalPoly, values: Mapping[str, RationalPoly]) -> Ratio
         if not factors:
             _add_term(out, m, c)
             continue
+        polys = []
         for item in factors:
-            if item not in powers:
-                powers[item] = power(values[item[0]], item[1])
-        product = {tuple(item for item in m if item[0] not in values): c}
-        for item in factors[:-1]:
-            product = mul(product, powers[item])
-        for m1, c1 in product.items():
-            for m2, c2 in powers[factors[-1]].items():
-                _add_term(out, _mono_mul(m1, m2), c1 * c2)
+            q = powers.get(item)
+            if q is None:
+                q = powers[item] = power(values[item[0]], item[1])
+            if not q:
+                break                   # a factor 0
+            k = q.get(ONE) if len(q) == 1 else None
+            if k is None:
+                polys.append(q)
+            elif k != 1:
+                c = c * k
+        else:
+            rest = tuple(item for item in m if item[0] not in values)
+            if not polys:
+                _add_term(out, rest, c)
+                continue
+            product = {rest: c}
+            for q in polys[:-1]:
+                product = mul(product, q)
+            for m1, c1 in product.items():
+                for m2, c2 in polys[-1].items():
+                    _add_term(out, _mono_mul(m1, m2), c1 * c2)
     return out
 
 
