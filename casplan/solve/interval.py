@@ -48,7 +48,7 @@ def refute(constraints) -> int | None:
             why[defines] = reasons
     defined = {x for x, _ in order}
     checks = [(p, op, reasons) for p, op, reasons, defines in constraints if defines is None]
-    bounds = _Bounds(_end_times(checks, defined))
+    bounds = _Bounds(_end_times(constraints, defined))
     found = bounds.linear([(bounds.in_durations(p), op, reasons) for p, op, reasons in checks
                            if P.degree(p) <= 1 and not P.variables(p) & defined])
     if found is not None:
@@ -226,10 +226,9 @@ class _Bounds:
         return None
 
 
-
-def _end_times(checks, defined: set[str]) -> list[str]:
+def _end_times(constraints, defined: set[str]) -> list[str]:
     """The free end times, in the order of their steps."""
-    found = {x for p, *_ in checks for x in P.variables(p)
+    found = {x for p, *_ in constraints for x in P.variables(p)
              if x.startswith("tend(") and x[5:-1].isdigit() and x not in defined}
     return sorted(found, key=lambda x: int(x[5:-1]))
 
