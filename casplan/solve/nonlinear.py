@@ -9,7 +9,9 @@ resolved) and the polynomial ones form a system, reduced exactly
 (casplan/solve/system.py); what remains goes to Z3's non-linear real
 arithmetic, each constraint tracked by an indicator (a residual that is linear
 goes to clingo-lpx instead, so that Z3 is only loaded when needed; one with
-discretised flows goes to a numerical solver, casplan/solve/numeric.py). When
+discretised flows goes to a numerical solver, casplan/solve/numeric.py),
+after interval bounds (casplan/solve/interval.py) have had a try at refuting
+it, which is cheap and names a smaller conflict. When
 the system is unsatisfiable, the constraints that conflict (a constant comparison
 that fails, or Z3's unsat core) name the ASP literals that switched them on,
 and those become a nogood: the search learns instead of proposing the same
