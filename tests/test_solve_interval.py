@@ -1,6 +1,7 @@
 """solve/interval.py: refutations of residual systems by interval bounds, which
 must never refute a system that has a solution, and agree with the numerical
 method (solve/numeric.py) on the real checks of a benchmark run."""
+import math
 from fractions import Fraction
 
 import pytest
@@ -107,3 +108,19 @@ def test_refutations_agree_with_the_numerical_method_on_real_checks(monkeypatch)
         named = [c for c in constraints if c[2] & ~conflict == 0]
         assert numeric.solve(named, start, 1e-3) is None
     assert refuted >= 5 and len(seen) > refuted
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.sampled_from(["sin", "cos", "exp", "log"]), st.fractions(1, 30, max_denominator=7),
+       st.fractions(0, 1, max_denominator=9), coefficient, st.sampled_from([EQ, GE, LE]))
+def test_a_call_is_bounded_around_its_value(op, x0, width, c, op2):
+    """u = x with x in [x0 - width, x0 + width], then c * f(u) op c * f(x0)
+    (f a call: sin, cos, exp, log): never refuted."""
+    system = System()
+    x, u = P.variable("x"), P.variable("u")
+    system.add(P.add(x, P.constant(-(x0 - width / 2))), GE, 1)
+    system.add(P.add(x, P.constant(-(x0 + width))), LE, 2)
+    system.add(P.add(u, x, Fraction(-1)), EQ, 4, "u")
+    value = c * Fraction(getattr(math, op)(float(x0)))
+    system.add(P.add(P.scale(P.call(op, "u"), c), P.constant(-value)), op2, 8)
+    assert interval.refute(system.reduce().constraints) is None
