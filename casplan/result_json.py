@@ -41,10 +41,12 @@ def _steps(found, written) -> list[dict]:
 
 
 def plan_result(result, task, text: str | None, files: dict[str, str], semantics: str,
-                times: dict[str, float], improvements: list[dict] = ()) -> dict:
+                times: dict[str, float], improvements: list[dict] = (),
+                profile: dict | None = None) -> dict:
     """The JSON object of ``result`` (a planner Result for ``task``), whose plan was
     printed as ``text``; ``files`` are the files read, by role; ``improvements``
-    the better plans --optimise found on the way."""
+    the better plans --optimise found on the way; ``profile`` where the time went
+    (casplan/profile.py)."""
     plan = makespan = metric = None
     if text is not None:
         written = read_plan(text, task, semantics=semantics_named(semantics))
@@ -69,4 +71,5 @@ def plan_result(result, task, text: str | None, files: dict[str, str], semantics
         "progress": [{"steps": p.steps, "outcome": p.outcome, "ground": p.ground_time,
                       "solve": p.solve_time, **p.stats} for p in result.progress],
         "times": times,
+        **({} if profile is None else {"profile": profile}),
     }

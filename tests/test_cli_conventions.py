@@ -46,7 +46,8 @@ def schema():
 
 
 def test_json_with_a_plan_follows_the_schema(tmp_path):
-    done = casplan_run("plan", *TANK, "--json")
+    # one solver thread: several race, and may print another valid plan than this one
+    done = casplan_run("plan", *TANK, "--json", "--threads", "1")
     data = json.loads(done.stdout)
     jsonschema.validate(data, schema())
     assert data["format"] == {"name": "casplan-plan-result", "version": 1}

@@ -63,17 +63,29 @@ def configure(parser) -> None:
                              "least the tolerance; total-time where the problem has no metric) "
                              "until none is left within the bound or the time limit; each one "
                              "found is reported on stderr and written to -o at once")
-    parser.add_argument("--threads", type=positive_int, default=1, metavar="N",
-                        help="clingo's solver threads, each with its own search configuration "
-                             "(default 1)")
+    parser.add_argument("--threads", type=positive_int, default=cores(), metavar="N",
+                        help="clingo's solver threads, each with its own search configuration; "
+                             "the first plan any of them finds is validated, so a run may print "
+                             "another valid plan than the last one (default: the cores this "
+                             f"process may use, here {cores()}; 1 for the same plan every run)")
     parser.add_argument("--stats", action="store_true", help="sizes and times of every stage on stderr")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
+
+
+def cores() -> int:
+    """The cores this process may run on (its CPU affinity, which a container or
+    ``taskset`` may limit below the machine's count)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:          # no affinity on this platform
+        return os.cpu_count() or 1
 
 
 def run(args) -> int:
     # imported here, not at the top: ``casplan --help`` imports every command's module
     from .. import limits
     from ..planner import plan
+    from ..profile import profile
     from ..task import load_task
     limits.start(args.time_limit, args.memory_limit)
     _check_outputs(args)
@@ -91,14 +103,15 @@ def run(args) -> int:
         print(f"casplan: metric {format_number(result.metric)} ({result.objective})"
               + (f": {result.optimality}" if result.optimality else ""), file=sys.stderr)
     times = {"parse+ground": loaded, **result.times, "total": time.perf_counter() - started}
+    spent = profile(result, times, args.threads)
     if args.stats:
         print("casplan: times " + ", ".join(f"{k} {v:.4f} s" for k, v in times.items()),
               file=sys.stderr)
-        for line in _flow_report(result):
+        for line in _flow_report(result) + spent.table():
             print("casplan: " + line, file=sys.stderr)
     failure = _write(args.output, text) if args.output and text is not None \
         and not args.optimise else None
-    _print_result(args, task, result, times, improvements)
+    _print_result(args, task, result, times, improvements, spent)
     if failure:
         raise failure
     if args.plot and text is not None:
@@ -160,16 +173,17 @@ def _improved(args, started: float, improvements: list[dict]):
     return improved
 
 
-def _print_result(args, task, result, times: dict, improvements: list[dict]) -> None:
-    """The plan on stdout (or the result as JSON), or why there is none on stderr."""
+def _print_result(args, task, result, times: dict, improvements: list[dict], spent) -> None:
+    """The plan on stdout (or the result as JSON, with the profile ``spent``), or
+    why there is none on stderr."""
     text = result.text
     if args.json:
         import json
         from ..result_json import plan_result
         print(json.dumps(plan_result(result, task, text,
                                      {"domain": args.domain, "problem": args.problem},
-                                     semantics=args.semantics,
-                                     times=times, improvements=improvements), indent=2))
+                                     semantics=args.semantics, times=times,
+                                     improvements=improvements, profile=spent.json()), indent=2))
     elif text is not None:
         sys.stdout.write(text)
         if result.message and not args.quiet:

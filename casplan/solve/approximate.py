@@ -26,6 +26,7 @@ discretised step (``refine``).
 """
 from __future__ import annotations
 
+import threading
 from fractions import Fraction
 
 from ..encode.flows import Context, FlowModel
@@ -56,6 +57,9 @@ class Approximation:
         self.length = LENGTH
         self.margin = MARGIN
         self.names: dict[tuple, int] = {}
+        # the non-linear theory builds constraints in every solver thread: two
+        # keys numbered at once would share a number, so their states one name
+        self.numbering = threading.Lock()
 
     def refine(self) -> bool:
         """Sub-steps half as long; False once they are as fine as allowed."""
@@ -99,7 +103,8 @@ class Approximation:
         drivers = frozenset(s for s in (ctx.source, *ctx.present)
                             if self.flows.sources[s].keys() & ctx.rates.keys())
         key = (frozenset(ctx.rates), drivers, at)          # what the states follow
-        ident = self.names.setdefault(key, len(self.names))
+        with self.numbering:
+            ident = self.names.setdefault(key, len(self.names))
 
         def rate(state: dict[Fluent, RationalPoly]) -> RationalPoly:
             return P.of_expr(ctx.rate, state, auxiliary)

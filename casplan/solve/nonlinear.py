@@ -36,6 +36,8 @@ from .system import EQ, Residual, System, all_reasons
 from ..record import record
 
 CHECK_TIMEOUT_MS = 20_000
+COUNTERS = ("checks", "nogoods", "temporary nogoods", "z3 calls", "unknown", "numeric failures",
+            "time")
 
 
 @record
@@ -67,12 +69,15 @@ class NonlinearTheory:
         self.derive_atoms: list[tuple[int, clingo.Symbol, bool]] = []
         # active(S,T) atoms (for switched contexts): (source term, step) -> literal
         self.activity: dict[tuple[str, int], int] = {}
+        # shared by the solver threads: an entry depends only on its key, so two
+        # threads that build one at once store equal values
         self.cache: dict = {}
-        # per solver thread: the solution of its last accepted check, or None
+        # per solver thread (clingo passes its id to check): the solution of its
+        # last accepted check, or None; and its counters, which two threads would
+        # otherwise update at once (``+=`` is not atomic across threads)
         self.solutions: dict[int, dict[str, Fraction] | None] = {}
+        self.counters: list[dict[str, float]] = []
         self.deadline: float | None = None      # perf_counter time at which to give up
-        self.stats = {"checks": 0, "nogoods": 0, "temporary nogoods": 0, "z3 calls": 0,
-                      "unknown": 0, "numeric failures": 0, "time": 0.0}
         self._seen: set[int] = set()
         self._known: set[clingo.Symbol] = set()
 
@@ -80,6 +85,8 @@ class NonlinearTheory:
 
     def init(self, init: clingo.PropagateInit) -> None:
         init.check_mode = clingo.PropagatorCheckMode.Total
+        while len(self.counters) < init.number_of_threads:
+            self.counters.append({**dict.fromkeys(COUNTERS, 0), "time": 0.0})
         for atom in init.theory_atoms:
             literal = atom.literal
             if literal in self._seen:
@@ -119,7 +126,8 @@ class NonlinearTheory:
             self.solutions[thread] = None
             return
         started = time.perf_counter()
-        self.stats["checks"] += 1
+        counts = self.counters[thread]
+        counts["checks"] += 1
         on = set(filter(true, self.literals))   # many constraints share a literal
         system, reasons, approximate = System(), [], 0
         for index, c in enumerate(self.linear):
@@ -145,17 +153,18 @@ class NonlinearTheory:
             if not exact:
                 approximate |= 1 << len(reasons)
             reasons.append([lit])
-        conflict, proven, self.solutions[thread] = self._solve(system.reduce(), bool(approximate))
-        self.stats["time"] += time.perf_counter() - started
+        conflict, proven, self.solutions[thread] = self._solve(system.reduce(), bool(approximate),
+                                                              counts)
+        counts["time"] += time.perf_counter() - started
         if conflict is None:
             return
-        self.stats["nogoods"] += 1
+        counts["nogoods"] += 1
         nogood = sorted({-lit for i in range(conflict.bit_length()) if conflict >> i & 1
                          for lit in reasons[i]})
         # a conflict that was not proven, or involves a discretised flow (so it
         # holds at this resolution only), is forgotten after this search
         temporary = not proven or bool(conflict & approximate)
-        self.stats["temporary nogoods"] += temporary
+        counts["temporary nogoods"] += temporary
         if control.add_clause(nogood, tag=temporary):
             control.propagate()
 
@@ -166,10 +175,10 @@ class NonlinearTheory:
         the polynomials decided them (None: clingo-lpx's values stand)."""
         return self.solutions.get(thread)
 
-    def _solve(self, residual: Residual, approximate: bool) \
+    def _solve(self, residual: Residual, approximate: bool, counts: dict[str, float]) \
             -> tuple[int | None, bool, dict[str, Fraction] | None]:
         """Solve a reduced system: (None, True, values), or the reasons of a
-        conflict, whether it was proven, and None."""
+        conflict, whether it was proven, and None; ``counts``: the thread's counters."""
         if residual.conflict is not None:
             return residual.conflict, True, None
         if residual.linear:
@@ -191,9 +200,9 @@ class NonlinearTheory:
             # Z3 rarely decides these within a second, and nlsat can then run on
             # for long after its timeout; what it would prove holds only at this
             # resolution anyway: a failure skips the assignment for this search
-            self.stats["numeric failures"] += 1
+            counts["numeric failures"] += 1
             return all_reasons(residual.constraints), False, None
-        self.stats["z3 calls"] += 1
+        counts["z3 calls"] += 1
         from .z3check import solve      # lazy: loading Z3 takes longer than most plans
         timeout = CHECK_TIMEOUT_MS
         if self.deadline is not None:
@@ -205,7 +214,7 @@ class NonlinearTheory:
             # from there the numerical method finds one inside by its margin
             return None, True, residual.values(numeric(residual.constraints, found, margin) or found)
         if outcome == "unknown":                 # give up on this assignment
-            self.stats["unknown"] += 1
+            counts["unknown"] += 1
         return found, outcome == "unsat", None
 
     # ------------------------------------------------------------ constraints
@@ -279,7 +288,10 @@ class NonlinearTheory:
         return found
 
     def statistics(self) -> dict:
-        return {k: round(v, 4) if isinstance(v, float) else v for k, v in self.stats.items()}
+        """The counters summed over the solver threads (time: the threads' total,
+        more than the wall time when they check at once)."""
+        total = {k: sum(c[k] for c in self.counters) for k in COUNTERS}
+        return {k: round(v, 4) if isinstance(v, float) else v for k, v in total.items()}
 
 
 def _solve_linear(constraints) -> dict[str, Fraction] | None:
