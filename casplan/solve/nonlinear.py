@@ -31,13 +31,14 @@ from . import polynomial as P
 from .polynomial import RationalPoly
 from .derived import constraints
 from .linear import solve_linear_system
+from .interval import refute
 from .numeric import solve as numeric
 from .system import EQ, Residual, System, all_reasons
 from ..record import record
 
 CHECK_TIMEOUT_MS = 20_000
 COUNTERS = ("checks", "nogoods", "temporary nogoods", "z3 calls", "unknown", "numeric failures",
-            "time")
+            "refuted by bounds", "time")
 
 
 @record
@@ -185,6 +186,12 @@ class NonlinearTheory:
             free = _solve_linear(residual.constraints)
             if free is not None:
                 return None, True, residual.values(free)
+        # bounds refute most hopeless systems at a fraction of a failed descent,
+        # with a smaller conflict
+        refuted = refute(residual.constraints)
+        if refuted is not None:
+            counts["refuted by bounds"] += 1
+            return refuted, True, None
         # a numerical solution is enough: the plan is validated anyway, and it
         # spares loading Z3 where the search never needs a proof from it
         start = _solve_linear([c for c in residual.constraints if P.degree(c[0]) <= 1]) or {}
