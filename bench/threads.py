@@ -55,15 +55,16 @@ def _measured(tsv: Path) -> dict[tuple[str, ...], tuple[str, ...]]:
 def summary(folder: str, runs: list[tuple[Run, str]]) -> str:
     """The folder's line of the markdown table."""
     cells = [folder, str(len(runs) // len(THREADS))]
-    walls = {}
+    walls, reached = {}, []
     for threads in THREADS:
         mine = [(r, v) for r, v in runs if r.threads == threads]
         walls[threads] = sum(r.wall for r, _ in mine)
         solved = sum(r.status == "plan" for r, _ in mine)
         invalid = sum(v == "no" for _, v in mine)
         cells += [f"{solved}" + (f" ({invalid} INVALID)" if invalid else ""), f"{walls[threads]:.1f}"]
+        reached.append(sum(int(r.data.get("horizon") or 0) for r, _ in mine if r.status != "plan"))
     ratio = walls[2] / walls[1] if walls[1] else float("nan")
-    return "| " + " | ".join(cells) + f" | {ratio:.2f} |"
+    return "| " + " | ".join(cells) + f" | {ratio:.2f} | {reached[0]} / {reached[1]} |"
 
 
 def main() -> int:
@@ -83,7 +84,8 @@ def main() -> int:
     compile_bytecode()
     args.out.mkdir(parents=True, exist_ok=True)
     header = ("| folder | problems | solved, 1 thread | wall s, 1 thread | solved, 2 threads "
-              "| wall s, 2 threads | ratio 2/1 |\n|---|---|---|---|---|---|---|")
+              "| wall s, 2 threads | ratio 2/1 | horizons reached unsolved, 1 / 2 |\n"
+              "|---|---|---|---|---|---|---|---|")
     lines, profiles, everything = [], [], []
     tsv = ["folder\tproblem\tthreads\tsemantics\tstatus\twall_s\thorizon\tvalid\tpeak_mib"]
     done = _measured(args.out / "threads.tsv") if args.resume else {}
@@ -123,7 +125,9 @@ def main() -> int:
         + "\n".join(lines) + f"\n{total.replace('| all |', '| **all** |')}\n\n"
         "Wall time per process as the OS measures it (start-up included), a run that "
         "reached the limit counted with its wall time; `ratio 2/1`: total wall time with two "
-        "threads over that with one (below 1: two threads are faster). Every printed plan was "
+        "threads over that with one (below 1: two threads are faster); `horizons reached "
+        "unsolved`: the horizons that the runs without a plan had reached, summed (where both "
+        "reach the limit, the deeper search went further). Every printed plan was "
         "checked again by `casplan validate` from its text (INVALID would say if not). "
         "One run per configuration and problem: `threads.tsv`.\n")
     if args.profile:

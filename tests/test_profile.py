@@ -43,3 +43,21 @@ def test_stats_print_the_table():
     assert rows == [*PARTS, "total"]
     assert "horizons: 4, 3 of them without a plan" in done.stderr
     assert "checks: 3, 2 of them failed (nogoods, 0 of those unproven)" in done.stderr
+
+
+def test_a_folder_row_from_real_runs(tmp_path):
+    from casplan.bench.profiling import COLUMNS, cut_short, row, run
+    done = run("car-linear", *CAR, 60, tmp_path, threads=1)
+    assert (done.status, done.threads) == ("plan", 1) and done.wall > done.profile["total"]
+    cells = [c.strip() for c in row("car-linear", [done]).strip("|").split("|")]
+    assert cells[:3] == ["car-linear", "1", "1"]
+    shares = [int(c.removesuffix(" %")) for c in cells[4:4 + len(COLUMNS)]]
+    assert 97 <= sum(shares) <= 103 and cells[4 + len(COLUMNS)] in COLUMNS
+    # a run cut short is read from its progress lines: here they agree with the JSON
+    log = (tmp_path / "car-linear-p02-t1.stderr").read_text()
+    short = cut_short(log, done.wall)
+    assert short["seconds"]["ground"] + short["seconds"]["search"] + short["seconds"]["theory"] \
+        == pytest.approx(done.profile["seconds"]["ground"] - done.data["times"]["setup"]
+                         + done.profile["seconds"]["search"] + done.profile["seconds"]["theory"],
+                         abs=0.01)
+    assert (short["without_plan"], short["candidates"], short["failed"]) == (3, 1, 2)

@@ -61,14 +61,23 @@ def load(folder: str, problem: str, threads: int, logs: Path, wall: float, peak_
     out, err = _logs(logs, folder, problem, threads)
     try:
         data = json.loads(out.read_text())
+        progress = data["progress"][-1] if data.get("progress") else {}
+        # (a casplan that reported no count of unproven nogoods in its profile)
+        data["profile"].setdefault("unproven", progress.get("z3 temporary nogoods", 0))
     except ValueError:
         # ended by casplan's watcher inside a call it cannot interrupt (a
         # grounding, mostly), or killed here: what its progress lines say
         log = err.read_text(errors="replace")
-        data = {"profile": cut_short(log, wall)}
+        data = {"profile": cut_short(log, wall), "horizon": _last_horizon(log)}
         data["status"] = "timeout" if "casplan: time limit reached" in log else \
             "killed" if timed_out else "error"
     return Run(folder, problem, threads, data["status"], wall, peak_mib, data)
+
+
+def _last_horizon(log: str) -> int:
+    """The horizon of the last progress line in a run's stderr (0 without one)."""
+    lines = _PROGRESS.findall(log)
+    return int(lines[-1][0]) if lines else 0
 
 
 def _logs(logs: Path, folder: str, problem: str, threads: int) -> tuple[Path, Path]:
