@@ -56,6 +56,7 @@ class PlannerOptions:
     statistics: bool = True          # solver statistics per horizon (about 0.5 ms each)
     optimise: bool = False           # go on for plans with a better metric (total-time if none)
     threads: int = 1                 # clingo's solver threads (a portfolio of configurations)
+    parallel_after: float = 0.0      # ... from the search after one that took this long (s)
     semantics: str = "val"           # 'val' or 'exact' (casplan/semantics.py)
 
     def __post_init__(self) -> None:
@@ -69,6 +70,9 @@ class PlannerOptions:
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and value > 0):
                 raise ValueError(f"PlannerOptions.{name} must be a positive number, got {value!r}")
+        if not (math.isfinite(self.parallel_after) and self.parallel_after >= 0):
+            raise ValueError(f"PlannerOptions.parallel_after must be a number of at least 0, "
+                             f"got {self.parallel_after!r}")
         if self.semantics not in SEMANTICS:
             raise ValueError(f"PlannerOptions: unknown semantics {self.semantics!r}")
         if self.variant not in VARIANTS or self.solver not in ("lpx", "ezcsp"):
@@ -102,6 +106,7 @@ class Result:
     objective: str = ""              # the metric ('minimize (total-time)' for optimise without one)
     optimality: str = ""             # with optimise: what the search proved about the plan
     text: str | None = None          # the plan as printed, valid as it reads
+    threads: int = 1                 # the solver threads of the last search
 
 
 class Deadline:
@@ -276,7 +281,7 @@ class _Search:
                       progress=self.progress, times=self.times, report=report,
                       refinements=self.refinements, flows=flows,
                       parts=self.encoding.flows.kinds, left_out=self.encoding.left_out,
-                      text=text)
+                      text=text, threads=self.solver.searched_with)
 
     def horizon(self, steps: int) -> Result | None:
         """Solve one horizon until a candidate is validated as printed (a Result
@@ -443,9 +448,7 @@ def _solver(encoding: Encoding, options: PlannerOptions):
         from .solve.ezcsp import GenerateAndTest    # lazy: only --solver ezcsp needs it (1 ms)
         return GenerateAndTest(encoding)
     arguments = ["--heuristic=Domain"] if "#heuristic" in encoding.base else []  # heur, eager
-    if options.threads > 1:
-        arguments.append(f"--parallel-mode={options.threads}")
-    return IncrementalSolver(encoding, arguments)
+    return IncrementalSolver(encoding, arguments, options.threads, options.parallel_after)
 
 
 def printable(task: Task, plan: Plan, tolerance: float, semantics: Semantics = VAL):

@@ -58,14 +58,22 @@ def test_one_and_two_threads_agree_that_there_is_no_plan(folder, problem, steps)
     assert plan(problem_task, PlannerOptions(threads=2, max_steps=steps + 1)).status == "plan"
 
 
-def test_the_command_line_plans_with_every_core_by_default(tmp_path):
+def test_the_command_line_takes_every_core_by_default(tmp_path):
     path = BENCHMARKS / "car-linear"
+    cores = len(os.sched_getaffinity(0))
+    assert f"here {cores};" in " ".join(casplan("plan", "--help").stdout.split())
     out = tmp_path / "p02.plan"
     done = casplan("plan", path / "domain.pddl", path / "p02.pddl", "--stats", "-o", out)
     assert done.returncode == 0, done.stderr
-    cores = len(os.sched_getaffinity(0))
-    assert f"where the time went ({cores} solver thread" in done.stderr
     checked = casplan("validate", path / "domain.pddl", path / "p02.pddl", out)
     assert checked.stdout.startswith("Plan valid")
     one = casplan("plan", path / "domain.pddl", path / "p02.pddl", "--stats", "--threads", "1")
     assert one.returncode == 0 and "where the time went (1 solver thread)" in one.stderr
+
+
+@pytest.mark.parametrize("after, threads", [(1e-9, 2), (1e9, 1)])
+def test_more_threads_from_the_search_after_a_long_one(after, threads):
+    problem_task = task("car-linear", "p02")       # four searches, the last with a plan
+    found = plan(problem_task, PlannerOptions(threads=2, parallel_after=after))
+    assert found.status == "plan" and found.threads == threads
+    assert validate(problem_task, read_plan(found.text, problem_task), 0.01).valid

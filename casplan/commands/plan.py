@@ -16,6 +16,9 @@ from ..expr import format_number
 from . import check_output, positive_int, positive_number
 
 HELP = "find a validated plan for DOMAIN and PROBLEM"
+# seconds of one search before the next ones use --threads: a second thread
+# made quick searches slower (bench/results/threads/)
+PARALLEL_AFTER = 1.0
 
 
 def configure(parser) -> None:
@@ -64,10 +67,12 @@ def configure(parser) -> None:
                              "until none is left within the bound or the time limit; each one "
                              "found is reported on stderr and written to -o at once")
     parser.add_argument("--threads", type=positive_int, default=cores(), metavar="N",
-                        help="clingo's solver threads, each with its own search configuration; "
-                             "the first plan any of them finds is validated, so a run may print "
-                             "another valid plan than the last one (default: the cores this "
-                             f"process may use, here {cores()}; 1 for the same plan every run)")
+                        help="clingo's solver threads, each with its own search configuration, "
+                             f"from the search after one that took {PARALLEL_AFTER:g} s or more "
+                             "(quick searches stay on one); the first plan any of them finds is "
+                             "validated, so a run may print another valid plan than the last "
+                             "one (default: the cores this process may use, here "
+                             f"{cores()}; 1 for the same plan every run)")
     parser.add_argument("--stats", action="store_true", help="sizes and times of every stage on stderr")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
 
@@ -103,7 +108,7 @@ def run(args) -> int:
         print(f"casplan: metric {format_number(result.metric)} ({result.objective})"
               + (f": {result.optimality}" if result.optimality else ""), file=sys.stderr)
     times = {"parse+ground": loaded, **result.times, "total": time.perf_counter() - started}
-    spent = profile(result, times, args.threads)
+    spent = profile(result, times, result.threads)
     if args.stats:
         print("casplan: times " + ", ".join(f"{k} {v:.4f} s" for k, v in times.items()),
               file=sys.stderr)
@@ -141,6 +146,7 @@ def _options(args, left: float | None):
                           time_limit=left, tolerance=args.tolerance,
                           symmetry=not args.no_symmetry, statistics=args.stats or args.json,
                           optimise=args.optimise, threads=args.threads,
+                          parallel_after=PARALLEL_AFTER,
                           semantics=args.semantics)
 
 

@@ -34,12 +34,26 @@ class Answer:
 
 
 class IncrementalSolver:
-    """clingo + clingo-lpx over growing horizons of one encoding."""
+    """clingo + clingo-lpx over growing horizons of one encoding.
 
-    def __init__(self, encoding: Encoding, arguments: list[str] = ()):
+    With ``threads`` above 1, clingo searches with that many solver threads
+    (``--parallel-mode``, each thread its own configuration), from the first
+    search that comes after one that took ``parallel_after`` seconds or more on
+    fewer: a quick search gains nothing from more threads, which each start
+    clingo-lpx's tableau and the theories' checks afresh. The theories keep
+    their state per thread (clingo passes its id to every callback)."""
+
+    threads = 1                      # the solver threads of the next search
+    searched_with = 1                # ... and of the last one
+
+    def __init__(self, encoding: Encoding, arguments: list[str] = (), threads: int = 1,
+                 parallel_after: float = 0.0):
+        self.most_threads, self.parallel_after = threads, parallel_after
+        if parallel_after <= 0:
+            self.threads = threads
         # the control is set first so that it is also freed first: freeing the
         # theory while a control still refers to it can crash the process at exit
-        self.control = clingo.Control(["--warn=none", *arguments])
+        self.control = clingo.Control(["--warn=none", f"--parallel-mode={self.threads}", *arguments])
         self.theory = ClingoLPXTheory()
         self.theory.register(self.control)
         self.nonlinear = self.approximation = None
@@ -126,6 +140,7 @@ class IncrementalSolver:
     def solve(self, timeout: float | None = None) -> tuple[str, Answer | None, float]:
         """Search for one answer set: ('sat', answer) or ('unsat' | 'timeout', None)."""
         started = time.perf_counter()
+        self.searched_with = self.threads
         found: list[Answer] = []
 
         def on_model(model: clingo.Model) -> bool:
@@ -152,6 +167,9 @@ class IncrementalSolver:
             if timer is not None:
                 timer.cancel()
         elapsed = time.perf_counter() - started
+        if elapsed >= self.parallel_after and self.threads < self.most_threads:
+            self.threads = self.most_threads
+            self.control.configuration.solve.parallel_mode = str(self.threads)
         if found:
             return "sat", found[0], elapsed
         return ("timeout" if result.interrupted else "unsat"), None, elapsed
