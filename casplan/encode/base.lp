@@ -438,7 +438,13 @@ need(L,initial,t) :- is_false(X,J,t), falsifier(X,J,L,_), not stopped(X,t), not 
 % so at the start of a step that begins where the process stopped by itself
 % (stopped: no planned happening at that instant).
 stopped(P,t) :- process(P), active(P,T0), not active(P,t), not planned(T0), T0 = t-1.
-need(L,initial,t) :- is_false(P,J,t), stopped(P,t), falsifier_exact(P,J,L), not open_false(P,J,_).
+need(L,initial,t) :- is_false(P,J,t), stopped(P,t), falsifier_exact(P,J,L), not open_false(P,J,_),
+                     not moves(P,J,T0), T0 = t-1.
+% where the flow carried J to its bound (an active process holds it there,
+% without the slack), the process is off from that instant on: J's negation
+% holds closed at the start
+need(F,initial,t) :- is_false(P,J,t), stopped(P,t), edge(P,J,_,F), not open_false(P,J,_),
+                     moves(P,J,T0), T0 = t-1.
 need(L,final,t) :- is_false(P,J,t), process(P), falsifier_exact(P,J,L), not open_false(P,J,_).
 
 1 { occurs(E,t) ; is_false(E,J,t) : falsifier(E,J,_,_) } 1 :- event(E), enabled(E,t).

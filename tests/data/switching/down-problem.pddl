@@ -1,0 +1,5 @@
+(define (problem down) (:domain switching)
+  (:objects a b - region)
+  (:init (= (y) 90) (= (low a) 0) (= (high a) 50) (= (speed a) -2)
+         (= (low b) 50) (= (high b) 100) (= (speed b) -1))
+  (:goal (<= (y) 30)))
