@@ -11,7 +11,7 @@ refuels fit before the generator has burnt some fuel and the refuels must be
 spread over the run. Every instance is solvable: one refuel at a time while the
 generator runs adds a net 10 units per refuel, and the capacity leaves room for
 at least one. The output is deterministic for a seed, so the instances need not
-be committed; `casplan bench OUT` plans them and plots time against N.
+be committed; bench/tight_growth.py plans them and plots time against N.
 """
 from __future__ import annotations
 
@@ -46,6 +46,20 @@ def instance(tanks: int, rng: random.Random) -> tuple[str, dict[str, int]]:
     return text, params
 
 
+def write(out: Path, sizes: list[int], seed: int) -> list[dict[str, int]]:
+    """OUT/domain.pddl and OUT/pNN.pddl for each size; their parameters, in order.
+    The draws follow the sizes in order: the same sizes and seed, the same files."""
+    out.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(DOMAIN, out / "domain.pddl")
+    rng = random.Random(seed)
+    written = []
+    for tanks in sizes:
+        text, params = instance(tanks, rng)
+        (out / f"p{tanks:02d}.pddl").write_text(text)
+        written.append(params)
+    return written
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("out", type=Path)
@@ -56,13 +70,8 @@ def main() -> int:
     sizes = [int(s) for s in args.sizes.split(",")]
     if any(n < 1 for n in sizes):
         parser.error("--sizes: every tank count must be at least 1")
-    args.out.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(DOMAIN, args.out / "domain.pddl")
-    rng = random.Random(args.seed)
-    for tanks in sizes:
-        text, params = instance(tanks, rng)
-        (args.out / f"p{tanks:02d}.pddl").write_text(text)
-        print(f"p{tanks:02d}: " + " ".join(f"{k}={v}" for k, v in params.items()))
+    for params in write(args.out, sizes, args.seed):
+        print(f"p{params['tanks']:02d}: " + " ".join(f"{k}={v}" for k, v in params.items()))
     return 0
 
 
