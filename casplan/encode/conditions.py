@@ -44,12 +44,16 @@ class Linear:
 class Switch:
     """One half-space of a process or event condition: holds (as written at the
     start of a step, closed at its end) or is false (likewise, and without the
-    slack, where the validator compares exactly)."""
+    slack, where the validator compares exactly); ``edge`` and ``false_edge``:
+    it holds, is false, closed at the bound itself (where the validator sees a
+    flow cross it)."""
     true: Linear
     true_closed: Linear
     false: Linear
     false_closed: Linear
     false_exact: Linear
+    edge: Linear
+    false_edge: Linear
 
 
 def linear(cmp: Compare, derive=None) -> tuple[dict[Fluent, Fraction], Fraction] | None:
@@ -115,7 +119,8 @@ def switches(cmp: Compare, slack: Fraction, margin: Fraction, derive=None) \
                       Linear(key, "ge", bound),
                       Linear(key, "le", bound if strict else bound - margin),
                       Linear(key, "le", bound),
-                      Linear(key, "le", k if strict else k - margin))
+                      Linear(key, "le", k if strict else k - margin),
+                      Linear(key, "ge", k), Linear(key, "le", k))
 
     def upper(shift: Fraction, strict: bool) -> Switch:     # x <= k (x < k if strict)
         bound = k + shift
@@ -123,7 +128,8 @@ def switches(cmp: Compare, slack: Fraction, margin: Fraction, derive=None) \
                       Linear(key, "le", bound),
                       Linear(key, "ge", bound if strict else bound + margin),
                       Linear(key, "ge", bound),
-                      Linear(key, "ge", k if strict else k + margin))
+                      Linear(key, "ge", k if strict else k + margin),
+                      Linear(key, "le", k), Linear(key, "ge", k))
 
     if cmp.op in (">", ">="):
         return [lower(slack, cmp.op == ">")]
@@ -319,10 +325,14 @@ class ConditionFacts:
             return [(term, forms[0])]
         return [(f"piece({term},{k})", form) for k, form in enumerate(forms, 1)]
 
-    def must(self, term: str, literals: list[Literal]) -> bool:
+    def must(self, term: str, literals: list[Literal], open_intervals: bool = False) -> bool:
         """Facts for the conjunctive condition of a process or event ``term``: its
         Boolean part ``must(X,C)`` and its half-spaces ``numcond(X,J,L,Lc)`` and
-        ``falsifier(X,J,L,Lc)``. False when the condition can never hold."""
+        ``falsifier(X,J,L,Lc)``. False when the condition can never hold.
+        ``open_intervals`` (a process under exact semantics): also
+        ``open_true(X,J,S)`` and ``open_false(X,J,S)`` for a strict half-space
+        and a strict negation, S the same comparison of the sum of a step's two
+        end values with twice the bound (base.lp, processes)."""
         booleans: list[tuple[Atom, bool]] = []
         halves: list[Switch] = []
         for lit in literals:
@@ -343,4 +353,12 @@ class ConditionFacts:
             self.lines.append(f"numcond({term},{j},{self.lin(half.true)},{self.lin(half.true_closed)}).")
             self.lines.append(f"falsifier({term},{j},{self.lin(half.false)},{self.lin(half.false_closed)}).")
             self.lines.append(f"falsifier_exact({term},{j},{self.lin(half.false_exact)}).")
+            self.lines.append(f"edge({term},{j},{self.lin(half.edge)},{self.lin(half.false_edge)}).")
+            if open_intervals:
+                for name, strict, closed in (("open_true", half.true, half.true_closed),
+                                             ("open_false", half.false, half.false_closed)):
+                    if strict != closed:
+                        both = Linear(closed.coeffs, closed.op,
+                                      2 * closed.bound + (strict.bound - closed.bound))
+                        self.lines.append(f"{name}({term},{j},{self.lin(both, plain=True)}).")
         return True
