@@ -16,6 +16,7 @@ import time
 from fractions import Fraction
 
 import clingo
+from clingo.application import Application, clingo_main
 from clingolpx import ClingoLPXTheory
 
 from ..encode.facts import Encoding
@@ -33,14 +34,44 @@ class Answer:
                 if a.name == "occurs"]
 
 
+class _Options(Application):
+    """Sets a theory's options through clingo's option parser: clingo-lpx 1.3's
+    ``configure`` passes ``propagate-bounds`` a pointer to the wrong field."""
+    program_name = "casplan"
+
+    def __init__(self, theory: ClingoLPXTheory):
+        self.theory = theory
+
+    def register_options(self, options) -> None:
+        self.theory.register_options(options)
+
+    def main(self, control, files) -> None:
+        pass
+
+
+# Bound propagation derives, from the rows whose bounds changed, which other
+# constraints can no longer hold: a number of active sources that would
+# overfill or empty a fluent is ruled out at once, not each by an LP conflict
+# of its own (bench/results/tight/NOTES.md)
+THEORY_OPTIONS = ("--propagate-bounds=changed",)
+
+
+def _configure(theory: ClingoLPXTheory, options: tuple[str, ...]) -> None:
+    """Give ``theory`` its command-line ``options`` (before it is registered)."""
+    if options:
+        clingo_main(_Options(theory), ["--outf=3", *options])
+
+
 class IncrementalSolver:
     """clingo + clingo-lpx over growing horizons of one encoding."""
 
-    def __init__(self, encoding: Encoding, arguments: list[str] = ()):
+    def __init__(self, encoding: Encoding, arguments: list[str] = (),
+                 theory_options: tuple[str, ...] = THEORY_OPTIONS):
         # the control is set first so that it is also freed first: freeing the
         # theory while a control still refers to it can crash the process at exit
         self.control = clingo.Control(["--warn=none", *arguments])
         self.theory = ClingoLPXTheory()
+        _configure(self.theory, theory_options)
         self.theory.register(self.control)
         self.nonlinear = self.approximation = None
         derived = encoding.conditions.derive.by_ident
