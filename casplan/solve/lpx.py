@@ -16,6 +16,7 @@ import time
 from fractions import Fraction
 
 import clingo
+from clingo.application import Application, clingo_main
 from clingolpx import ClingoLPXTheory
 
 from ..encode.facts import Encoding
@@ -33,6 +34,34 @@ class Answer:
                 if a.name == "occurs"]
 
 
+class _Options(Application):
+    """Sets a theory's options through clingo's option parser: clingo-lpx 1.3's
+    ``configure`` passes ``propagate-bounds`` a pointer to the wrong field."""
+    program_name = "casplan"
+
+    def __init__(self, theory: ClingoLPXTheory):
+        self.theory = theory
+
+    def register_options(self, options) -> None:
+        self.theory.register_options(options)
+
+    def main(self, control, files) -> None:
+        pass
+
+
+# Bound propagation derives, from the rows whose bounds changed, which other
+# constraints can no longer hold: a number of active sources that would
+# overfill or empty a fluent is ruled out at once, not each by an LP conflict
+# of its own (bench/results/tight/NOTES.md)
+THEORY_OPTIONS = ("--propagate-bounds=changed",)
+
+
+def _configure(theory: ClingoLPXTheory, options: tuple[str, ...]) -> None:
+    """Give ``theory`` its command-line ``options`` (before it is registered)."""
+    if options:
+        clingo_main(_Options(theory), ["--outf=3", *options])
+
+
 class IncrementalSolver:
     """clingo + clingo-lpx over growing horizons of one encoding.
 
@@ -47,7 +76,7 @@ class IncrementalSolver:
     searched_with = 1                # ... and of the last one
 
     def __init__(self, encoding: Encoding, arguments: list[str] = (), threads: int = 1,
-                 parallel_after: float = 0.0):
+                 parallel_after: float = 0.0, theory_options: tuple[str, ...] = THEORY_OPTIONS):
         self.most_threads, self.parallel_after = threads, parallel_after
         if parallel_after <= 0:
             self.threads = threads
@@ -62,7 +91,9 @@ class IncrementalSolver:
             # it that contradict it false at once, instead of each being found by
             # a simplex conflict: far fewer pivots where the simplex takes all
             # the time; where the non-linear theory checks the answers, it only
-            # moves the search to other answers to check
+            # moves the search to other answers to check (set after the
+            # options, which clingo's option parser sets as a whole)
+            _configure(self.theory, theory_options)
             self.theory.configure("propagate-conflicts", "yes")
         self.theory.register(self.control)
         self.nonlinear = self.approximation = None
