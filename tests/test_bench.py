@@ -335,3 +335,11 @@ def test_sigterm_stops_the_run_in_progress(tmp_path):
         bench.kill()
         for pid in planners():
             os.kill(pid, signal.SIGKILL)
+
+
+
+def test_casplan_runs_get_the_threads_of_their_share_of_the_cores():
+    """bench gives each casplan run the cores divided by the runs at a time."""
+    from casplan.bench.session import DEFAULT_CASPLAN, casplan_planner
+    planner = casplan_planner(DEFAULT_CASPLAN, "cumulative", None, threads=1)
+    assert " --threads 1" in planner.command and " --threads 1" in planner.confirm_command

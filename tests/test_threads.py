@@ -73,7 +73,15 @@ def test_the_command_line_takes_every_core_by_default(tmp_path):
 
 @pytest.mark.parametrize("after, threads", [(1e-9, 2), (1e9, 1)])
 def test_more_threads_from_the_search_after_a_long_one(after, threads):
-    problem_task = task("car-linear", "p02")       # four searches, the last with a plan
+    problem_task = task("generator-linear", "p02")     # several searches, the last with a plan
     found = plan(problem_task, PlannerOptions(threads=2, parallel_after=after))
     assert found.status == "plan" and found.threads == threads
+    assert validate(problem_task, read_plan(found.text, problem_task), 0.01).valid
+
+
+def test_tasks_checked_by_the_nonlinear_theory_stay_on_one_thread():
+    """Its checks run in Python, one thread at a time: added threads only repeat them."""
+    problem_task = task("car-linear", "p02")           # polynomial flows: the theory checks
+    found = plan(problem_task, PlannerOptions(threads=2, parallel_after=1e-9))
+    assert found.status == "plan" and found.threads == 1
     assert validate(problem_task, read_plan(found.text, problem_task), 0.01).valid

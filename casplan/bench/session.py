@@ -59,11 +59,13 @@ class Planner:
 
 
 def casplan_planner(casplan_command: str, mode: str, steps: int | None,
-                    optimise_within: float | None = None, semantics: str = "val") -> Planner:
+                    optimise_within: float | None = None, semantics: str = "val",
+                    threads: int | None = None) -> Planner:
     """``casplan plan`` in the session's mode and semantics; with ``--json`` when that
     casplan has it, for the horizon it reached; with ``--optimise`` and a time limit of
     its own of ``optimise_within`` seconds when given (it then ends with its best plan,
-    before the session's limit would kill it)."""
+    before the session's limit would kill it); with ``--threads`` when given and that
+    casplan has it."""
     if mode == "fixed" and steps is None:
         raise CasplanError("--mode fixed needs --steps K (the horizon of every run)")
     args = f" --steps {steps}" if mode == "fixed" else f" --max-steps {steps}" if steps else ""
@@ -76,6 +78,8 @@ def casplan_planner(casplan_command: str, mode: str, steps: int | None,
                                    text=True, env=own_environment(), timeout=60).stdout
     except subprocess.TimeoutExpired:
         help_text = ""
+    if threads is not None and "--threads" in help_text:
+        args += f" --threads {threads}"
     json_flag = " --json" if "--json" in help_text else ""
     compile_bytecode()
     command = f"{casplan_command} plan {{domain}} {{problem}}{args}{json_flag}"

@@ -79,8 +79,10 @@ def run(args) -> int:
     if args.time_limit <= 0 or args.jobs < 1 or (args.steps is not None and args.steps < 0):
         raise CasplanError("--time-limit must be positive, --jobs at least 1, --steps not negative")
     within = optimise_within(args.time_limit) if args.optimise else None
+    # runs at a time share the cores: each casplan searches with its share
+    threads = max(1, (os.cpu_count() or 1) // args.jobs)
     planners = [casplan_planner(args.casplan_command or DEFAULT_CASPLAN, args.mode, args.steps, within,
-                                args.semantics)]
+                                args.semantics, threads)]
     planners += [peer_planner(spec) for spec in args.peer]
     if len({p.name for p in planners}) != len(planners):
         raise CasplanError("two planners have the same name")

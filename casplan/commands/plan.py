@@ -69,7 +69,9 @@ def configure(parser) -> None:
     parser.add_argument("--threads", type=positive_int, default=cores(), metavar="N",
                         help="clingo's solver threads, each with its own search configuration, "
                              f"from the search after one that took {PARALLEL_AFTER:g} s or more "
-                             "(quick searches stay on one); the first plan any of them finds is "
+                             "(quick searches stay on one, and so do tasks with non-linear change, "
+                             "whose checks run in Python one thread at a time); the first plan any "
+                             "of them finds is "
                              "validated, so a run may print another valid plan than the last "
                              "one (default: the cores this process may use, here "
                              f"{cores()}; 1 for the same plan every run)")

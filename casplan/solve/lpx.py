@@ -69,8 +69,10 @@ class IncrementalSolver:
     (``--parallel-mode``, each thread its own configuration), from the first
     search that comes after one that took ``parallel_after`` seconds or more on
     fewer: a quick search gains nothing from more threads, which each start
-    clingo-lpx's tableau and the theories' checks afresh. The theories keep
-    their state per thread (clingo passes its id to every callback)."""
+    clingo-lpx's tableau and the theories' checks afresh; and, when threads
+    are added so, never where the non-linear theory checks the answers. The
+    theories keep their state per thread (clingo passes its id to every
+    callback)."""
 
     threads = 1                      # the solver threads of the next search
     searched_with = 1                # ... and of the last one
@@ -86,6 +88,11 @@ class IncrementalSolver:
         self.theory = ClingoLPXTheory()
         derived = encoding.conditions.derive.by_ident
         nonlinear = bool(encoding.flows.nonlinear or derived)
+        if nonlinear and parallel_after > 0:
+            # the non-linear theory checks answers in Python, one thread at a
+            # time, and each thread checks its own: more threads only repeat the
+            # checks (measured in bench/results/threads)
+            self.most_threads = 1
         if not nonlinear:
             # a bound the search asserts on a variable or row makes the bounds on
             # it that contradict it false at once, instead of each being found by
