@@ -75,12 +75,13 @@ def generator_task(fuel=960, tanks=TANKS) -> Task:
     return task
 
 
-def first_answer(program: str) -> list[tuple[set[str], dict[str, Fraction]]]:
+def first_answer(program: str, models: int = 1) -> list[tuple[set[str], dict[str, Fraction]]]:
     """The first answer clingo-lpx finds for a single-shot program in its syntax
     (``casplan encode``'s): its shown atoms and the values of its variables;
-    an empty list where there is none."""
+    an empty list where there is none. ``models``: that many (0: all), each
+    with other shown atoms."""
     theory = ClingoLPXTheory()
-    control = clingo.Control(["--warn=none"])
+    control = clingo.Control(["--warn=none", str(models), "--project"])
     theory.register(control)
     with ast.ProgramBuilder(control) as builder:
         ast.parse_string(program, lambda stm: theory.rewrite_ast(stm, builder.add))

@@ -139,7 +139,9 @@ def test_casplan_encode_prints_what_the_planner_grounds():
     assert "pending(K,0) :- til(K,_,_)." not in printed.stdout
     assert printed.stdout.count("\n") < full.stdout.count("\n")
     assert "% glossary" in printed.stdout.lower() and "inprogr(D,S,t)" in printed.stdout
-    [(shown, _)] = first_answer(printed.stdout)
-    [(shown_full, _)] = first_answer(full.stdout)
-    assert shown == shown_full and any(atom.startswith("occurs(") for atom in shown)
+    # the same answers (which one clingo finds first may differ: the full
+    # program numbers its atoms otherwise)
+    shown = {frozenset(atoms) for atoms, _ in first_answer(printed.stdout, models=0)}
+    assert shown == {frozenset(atoms) for atoms, _ in first_answer(full.stdout, models=0)}
+    assert all(any(atom.startswith("occurs(") for atom in atoms) for atoms in shown)
     assert first_answer(casplan("encode", *TANK, "--steps", 3).stdout) == []     # too few steps

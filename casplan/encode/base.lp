@@ -151,6 +151,7 @@
 %   is_false(X,J,t)          half-space J of X's condition is false throughout
 %                            step t, so X is not active (does not fire) there
 %   stopped(P,t)             P stopped by itself at the beginning of step t
+%   started(P,t)             a flow started P at the beginning of step t
 %   triggered(E,J,t)         E fires at the end of step t, its half-space J
 %                            having been false until then
 %   moves(X,J,t)             a fluent of half-space J of X changes along step t
@@ -417,12 +418,16 @@ need(L,final,t) :- active(P,t), process(P), moves(P,J,t), edge(P,J,L,_).
 need(L,initial,t) :- is_false(X,J,t), falsifier(X,J,L,_), not stopped(X,t).
 % The validator judges a condition exactly where it changes along a flow, and
 % with its slack at happenings: a process that stays off until the end of the
-% step needs its condition false exactly (falsifier_exact(P,J,L)) there, and
-% so at the start of a step that begins where the process stopped by itself
-% (stopped: no planned happening at that instant).
+% step has its condition false there up to its bound (edge(P,J,_,F), closed:
+% a flow that meets the bound switches it there), and so at the start of a
+% step that begins where the process stopped by itself (stopped: no planned
+% happening at that instant); one that a flow started (started: no happening
+% at that instant) starts where the flow met the bound.
 stopped(P,t) :- process(P), active(P,T0), not active(P,t), not planned(T0), T0 = t-1.
-need(L,initial,t) :- is_false(P,J,t), stopped(P,t), falsifier_exact(P,J,L).
-need(L,final,t) :- is_false(P,J,t), process(P), falsifier_exact(P,J,L).
+need(F,initial,t) :- is_false(P,J,t), stopped(P,t), edge(P,J,_,F).
+need(F,final,t) :- is_false(P,J,t), process(P), edge(P,J,_,F).
+started(P,t) :- active(P,t), process(P), not active(P,T0), not happened(T0), T0 = t-1.
+need(L,initial,t) :- started(P,t), moves(P,J,T0), edge(P,J,L,_), T0 = t-1.
 
 1 { occurs(E,t) ; is_false(E,J,t) : falsifier(E,J,_,_) } 1 :- event(E), enabled(E,t).
 % an event that would start a cascade firing it again at once (casplan/encode/
