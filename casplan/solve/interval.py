@@ -48,7 +48,7 @@ def refute(constraints) -> int | None:
             why[defines] = reasons
     defined = {x for x, _ in order}
     checks = [(p, op, reasons) for p, op, reasons, defines in constraints if defines is None]
-    bounds = _Bounds(_end_times(checks, defined))
+    bounds = _Bounds(_end_times(constraints, defined))
     found = bounds.linear([(bounds.in_durations(p), op, reasons) for p, op, reasons in checks
                            if P.degree(p) <= 1 and not P.variables(p) & defined])
     if found is not None:
@@ -170,14 +170,20 @@ class _Bounds:
 
     def _form(self, weights: dict[int, Fraction]) -> Interval:
         """The bounds of the sum of ``weights[j]`` times end time j: each
-        duration i weighs the sum of the weights from i on."""
+        duration i weighs the sum of the weights from i on (mostly one
+        duration, as a step's length is tend(j) - tend(j - 1))."""
         lo = hi = 0.0
-        total = Fraction(0)
+        total = None
         ordered = sorted(weights, reverse=True)
         for k, j in enumerate(ordered):
-            total += weights[j]
-            if not total:
+            w = weights[j]
+            if total is None:
+                total = w
+            elif w.numerator == -total.numerator and w.denominator == total.denominator:
+                total = None                       # the weights from j on cancel
                 continue
+            else:
+                total = total + w
             c = _constant(total)
             for i in range(ordered[k + 1] + 1 if k + 1 < len(ordered) else 0, j + 1):
                 d = _mul(c, self.values.get(self.durations[i], EVERYTHING))
@@ -220,10 +226,9 @@ class _Bounds:
         return None
 
 
-
-def _end_times(checks, defined: set[str]) -> list[str]:
+def _end_times(constraints, defined: set[str]) -> list[str]:
     """The free end times, in the order of their steps."""
-    found = {x for p, *_ in checks for x in P.variables(p)
+    found = {x for p, *_ in constraints for x in P.variables(p)
              if x.startswith("tend(") and x[5:-1].isdigit() and x not in defined}
     return sorted(found, key=lambda x: int(x[5:-1]))
 

@@ -16,6 +16,7 @@ import time
 from fractions import Fraction
 
 import clingo
+from clingo.application import Application, clingo_main
 from clingolpx import ClingoLPXTheory
 
 from ..encode.facts import Encoding
@@ -33,18 +34,70 @@ class Answer:
                 if a.name == "occurs"]
 
 
-class IncrementalSolver:
-    """clingo + clingo-lpx over growing horizons of one encoding."""
+class _Options(Application):
+    """Sets a theory's options through clingo's option parser: clingo-lpx 1.3's
+    ``configure`` passes ``propagate-bounds`` a pointer to the wrong field."""
+    program_name = "casplan"
 
-    def __init__(self, encoding: Encoding, arguments: list[str] = ()):
+    def __init__(self, theory: ClingoLPXTheory):
+        self.theory = theory
+
+    def register_options(self, options) -> None:
+        self.theory.register_options(options)
+
+    def main(self, control, files) -> None:
+        pass
+
+
+# Bound propagation derives, from the rows whose bounds changed, which other
+# constraints can no longer hold: a number of active sources that would
+# overfill or empty a fluent is ruled out at once, not each by an LP conflict
+# of its own (bench/results/tight/NOTES.md)
+THEORY_OPTIONS = ("--propagate-bounds=changed",)
+
+
+def _configure(theory: ClingoLPXTheory, options: tuple[str, ...]) -> None:
+    """Give ``theory`` its command-line ``options`` (before it is registered)."""
+    if options:
+        clingo_main(_Options(theory), ["--outf=3", *options])
+
+
+class IncrementalSolver:
+    """clingo + clingo-lpx over growing horizons of one encoding.
+
+    With ``threads`` above 1, clingo searches with that many solver threads
+    (``--parallel-mode``, each thread its own configuration), from the first
+    search that comes after one that took ``parallel_after`` seconds or more on
+    fewer: a quick search gains nothing from more threads, which each start
+    clingo-lpx's tableau and the theories' checks afresh. The theories keep
+    their state per thread (clingo passes its id to every callback)."""
+
+    threads = 1                      # the solver threads of the next search
+    searched_with = 1                # ... and of the last one
+
+    def __init__(self, encoding: Encoding, arguments: list[str] = (), threads: int = 1,
+                 parallel_after: float = 0.0, theory_options: tuple[str, ...] = THEORY_OPTIONS):
+        self.most_threads, self.parallel_after = threads, parallel_after
+        if parallel_after <= 0:
+            self.threads = threads
         # the control is set first so that it is also freed first: freeing the
         # theory while a control still refers to it can crash the process at exit
-        self.control = clingo.Control(["--warn=none", *arguments])
+        self.control = clingo.Control(["--warn=none", f"--parallel-mode={self.threads}", *arguments])
         self.theory = ClingoLPXTheory()
+        derived = encoding.conditions.derive.by_ident
+        nonlinear = bool(encoding.flows.nonlinear or derived)
+        if not nonlinear:
+            # a bound the search asserts on a variable or row makes the bounds on
+            # it that contradict it false at once, instead of each being found by
+            # a simplex conflict: far fewer pivots where the simplex takes all
+            # the time; where the non-linear theory checks the answers, it only
+            # moves the search to other answers to check (set after the
+            # options, which clingo's option parser sets as a whole)
+            _configure(self.theory, theory_options)
+            self.theory.configure("propagate-conflicts", "yes")
         self.theory.register(self.control)
         self.nonlinear = self.approximation = None
-        derived = encoding.conditions.derive.by_ident
-        if encoding.flows.nonlinear or derived:
+        if nonlinear:
             # lazy: the non-linear theory's modules take 10 ms to import, and linear tasks never need them
             from .nonlinear import NonlinearTheory
             if encoding.flows.approximate:
@@ -126,6 +179,7 @@ class IncrementalSolver:
     def solve(self, timeout: float | None = None) -> tuple[str, Answer | None, float]:
         """Search for one answer set: ('sat', answer) or ('unsat' | 'timeout', None)."""
         started = time.perf_counter()
+        self.searched_with = self.threads
         found: list[Answer] = []
 
         def on_model(model: clingo.Model) -> bool:
@@ -152,6 +206,9 @@ class IncrementalSolver:
             if timer is not None:
                 timer.cancel()
         elapsed = time.perf_counter() - started
+        if elapsed >= self.parallel_after and self.threads < self.most_threads:
+            self.threads = self.most_threads
+            self.control.configuration.solve.parallel_mode = str(self.threads)
         if found:
             return "sat", found[0], elapsed
         return ("timeout" if result.interrupted else "unsat"), None, elapsed
