@@ -238,19 +238,10 @@ def _definition(x: str, p: RationalPoly, bounds: _Bounds) -> tuple[Interval | No
     method solves it: linear in x, or x^2 + r), with the reasons of what it
     reads; None if no value satisfies it."""
     reasons = bounds.why_all(p)
-    linear: RationalPoly = {}
-    rest: RationalPoly = {}
-    square = None
-    for mono, c in p.items():
-        power = dict(mono).get(x, 0)
-        if power == 0:
-            rest[mono] = c
-        elif power == 1:
-            linear[tuple(item for item in mono if item[0] != x)] = c
-        elif mono == ((x, 2),) and square is None:
-            square = c
-        else:
-            return EVERYTHING, reasons
+    rest, linear, higher = P.by_power(p, x)
+    square = higher.get(((x, 2),))
+    if len(higher) > (square is not None):
+        return EVERYTHING, reasons
     r = bounds.poly(rest)
     if square is not None:
         if linear:

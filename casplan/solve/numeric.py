@@ -280,16 +280,8 @@ def _definition(x: str, p: RationalPoly, index: dict[str, int]) -> str:
     if P.called(x):
         op, i = P.called(x)[0], index[P.called(x)[1]]
         return f"apply_float({op!r}, [e[{i}]])"
-    linear, square, rest = {}, False, {}
-    for mono, c in p.items():
-        power = dict(mono).get(x, 0)
-        if power == 0:
-            rest[mono] = c
-        elif power == 1:
-            linear[tuple(item for item in mono if item[0] != x)] = c
-        else:
-            square = True
-    if square:
+    rest, linear, higher = P.by_power(p, x)
+    if higher:
         return f"sqrt(max(0.0, -{_expression(rest, index)}))"
     return f"-{_expression(rest, index)} / {_expression(linear, index)}"
 

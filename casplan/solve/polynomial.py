@@ -157,6 +157,23 @@ def substitute_all(p: RationalPoly, values: Mapping[str, RationalPoly]) -> Ratio
     return out
 
 
+def by_power(p: RationalPoly, x: str) -> tuple[RationalPoly, RationalPoly, RationalPoly]:
+    """``p`` as ``rest + x * linear + higher``: the terms without ``x``, the
+    coefficients (themselves polynomials) of ``x``, and the terms of higher powers."""
+    rest: RationalPoly = {}
+    linear: RationalPoly = {}
+    higher: RationalPoly = {}
+    for mono, c in p.items():
+        power = dict(mono).get(x, 0)
+        if power == 0:
+            rest[mono] = c
+        elif power == 1:
+            linear[tuple(item for item in mono if item[0] != x)] = c
+        else:
+            higher[mono] = c
+    return rest, linear, higher
+
+
 def solvable_for(p: RationalPoly, x: str) -> Fraction | None:
     """The coefficient of ``x`` when ``p`` is linear in ``x`` with a constant
     coefficient (so ``p = 0`` can be solved for it), else None."""
