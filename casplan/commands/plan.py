@@ -92,7 +92,6 @@ def run(args) -> int:
     # imported here, not at the top: ``casplan --help`` imports every command's module
     from .. import limits
     from ..planner import plan
-    from ..profile import profile
     from ..task import load_task
     limits.start(args.time_limit, args.memory_limit)
     _check_outputs(args)
@@ -110,7 +109,10 @@ def run(args) -> int:
         print(f"casplan: metric {format_number(result.metric)} ({result.objective})"
               + (f": {result.optimality}" if result.optimality else ""), file=sys.stderr)
     times = {"parse+ground": loaded, **result.times, "total": time.perf_counter() - started}
-    spent = profile(result, times, result.threads)
+    spent = None
+    if args.stats or args.json:     # only they show where the time went
+        from ..profile import profile
+        spent = profile(result, times, result.threads)
     if args.stats:
         print("casplan: times " + ", ".join(f"{k} {v:.4f} s" for k, v in times.items()),
               file=sys.stderr)
