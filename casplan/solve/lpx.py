@@ -88,12 +88,13 @@ class IncrementalSolver:
         self.theory = ClingoLPXTheory()
         derived = encoding.conditions.derive.by_ident
         nonlinear = bool(encoding.flows.nonlinear or derived)
-        if nonlinear and parallel_after > 0:
-            # the non-linear theory checks answers in Python, one thread at a
-            # time, and each thread checks its own: more threads only repeat the
-            # checks (measured in bench/results/threads)
-            self.most_threads = 1
-        if not nonlinear:
+        if nonlinear:
+            if parallel_after > 0:
+                # the non-linear theory checks answers in Python, one thread at a
+                # time, and each thread checks its own: more threads only repeat
+                # the checks (measured in bench/results/threads)
+                self.most_threads = 1
+        else:
             # a bound the search asserts on a variable or row makes the bounds on
             # it that contradict it false at once, instead of each being found by
             # a simplex conflict: far fewer pivots where the simplex takes all
