@@ -36,7 +36,8 @@ from math import lcm
 
 from ..errors import UnsupportedError
 from ..record import field, record, replace
-from ..task.dynamics import ExprPoly, antiderivative, closed_form, integral, total_rates
+from ..task.dynamics import (ExprPoly, affine_antiderivative, antiderivative, closed_form, integral,
+                             total_rates)
 from ..expr import Expr, Fluent, Num, Op, degree, fluents_of, linear_form, simplify, uses_duration
 from ..task.model import Rate
 from .names import rational
@@ -74,12 +75,15 @@ class Context:
     @cached_property
     def integral(self) -> Expr | None:
         """The contribution in the elapsed time t in closed form with sin, cos
-        or exp (casplan.task.dynamics.antiderivative) where it is no
-        polynomial, else None."""
+        or exp (casplan.task.dynamics.antiderivative), or along flows whose
+        rates are affine in their own fluents (affine_antiderivative), where
+        it is no polynomial, else None."""
         if self.poly is not None:
             return None
         flows = closed_form(self.rates)
-        return None if flows is None else antiderivative(self.rate, flows)
+        if flows is None:
+            return affine_antiderivative(self.rate, self.rates)
+        return antiderivative(self.rate, flows)
 
     @property
     def discretised(self) -> bool:
@@ -166,7 +170,8 @@ def encode_flows(sources: dict[str, tuple[Rate, ...]], fluent_class: dict[Fluent
                 out.extend(f"flow_in({ctx.ident},{s})." for s in ctx.present)
                 out.extend(f"flow_out({ctx.ident},{s})." for s in ctx.absent)
                 out.extend(f"flow_copies({ctx.ident},{s},{k})." for s, k in ctx.copies)
-                note("polynomial (exact)" if ctx.exact else "discretised (approximate)", term,
+                note("polynomial (exact)" if ctx.exact else "discretised (approximate)"
+                     if ctx.discretised else "closed form (integral)", term,
                      first if len(ctx.present) + len(ctx.absent) + len(ctx.copies) == 0
                      else f"{first} with {', '.join(ctx.present) or 'no other source'}"
                           + "".join(f", {k} copies of {s}" for s, k in ctx.copies))

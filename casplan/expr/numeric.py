@@ -73,11 +73,42 @@ def num(value) -> Num:
 # --------------------------------------------------------------------------
 # numbers
 
-# Not in PDDL: closed-form integrals of sin, cos and exp use them
-# (casplan.task.dynamics), stated so that a rate of 0 divides nothing.
+def _exprel(z: float) -> float:
+    """(exp(z) - 1) / z, 1 at 0; beyond exp's range as exp(z/2)^2 / z, which
+    stays finite while the value does."""
+    if z > 700.0:
+        half = math.exp(z / 2)
+        return half / z * half
+    return math.expm1(z) / z if z else 1.0
+
+
+# 1/(k+2)! for k < 20: the series of exprel2 where |z| < 1 (its terms
+# fall below 1e-17 of the sum by then)
+_EXPREL2 = tuple(1 / math.factorial(k + 2) for k in range(20))
+
+
+def _exprel2(z: float) -> float:
+    """(exp(z) - 1 - z) / z^2, 1/2 at 0: the series sum z^k/(k+2)! where |z| < 1
+    (the difference would cancel there), else the difference, which loses at
+    most a few bits."""
+    if abs(z) < 1.0:
+        out = 0.0
+        for c in reversed(_EXPREL2):
+            out = out * z + c
+        return out
+    if z > 700.0:
+        half = math.exp(z / 2) / z
+        return half * half
+    return (math.expm1(z) - z) / z / z
+
+
+# Not in PDDL: closed-form integrals of sin, cos and exp, and the flows of a
+# rate that is affine in its own fluent, use them (casplan.task.dynamics),
+# stated so that a rate of 0 divides nothing.
 INTERNAL: dict[str, Callable[[float], float]] = {
     "sinc": lambda z: math.sin(z) / z if z else 1.0,        # sin(z) / z
-    "exprel": lambda z: math.expm1(z) / z if z else 1.0,    # (exp(z) - 1) / z
+    "exprel": _exprel,                                      # (exp(z) - 1) / z
+    "exprel2": _exprel2,                                    # (exp(z) - 1 - z) / z^2
 }
 
 

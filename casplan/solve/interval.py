@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
+from ..expr import INTERNAL
 from . import polynomial as P
 from .numeric import definition_order
 from .polynomial import RationalPoly
@@ -346,4 +347,23 @@ def _call(op: str, a: Interval) -> Interval | None:
         if hi <= 0:
             return None
         return -INF if lo <= 0 else _down(_down(math.log(lo))), _up(_up(math.log(hi)))
+    if op in ("exprel", "exprel2"):
+        return _increasing(INTERNAL[op], lo, hi)
     return EVERYTHING
+
+
+# how far off exprel and exprel2 may be, relative (both are within a few ulps)
+INTERNAL_ERROR = 1e-14
+
+
+def _increasing(f, lo: float, hi: float) -> Interval:
+    """Bounds of a positive increasing function ``f`` on [lo, hi] from its
+    values at the ends, moved out by ``INTERNAL_ERROR``; beyond the range of
+    doubles, the lower end is its value where it is in range."""
+    low = 0.0 if lo == -INF else max(0.0, _down(f(min(lo, 700.0)) * (1 - INTERNAL_ERROR)))
+    if hi == INF:
+        return low, INF
+    try:
+        return low, _up(f(hi) * (1 + INTERNAL_ERROR))
+    except OverflowError:
+        return low, INF

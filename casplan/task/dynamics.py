@@ -247,3 +247,57 @@ def _scalar(series: Series) -> Expr | None:
 def _scale_series(series: Series, k: Expr) -> Series:
     poly, waves = series
     return _scale(poly, k), tuple((simplify(Op("*", (k, c))), f, a, b) for c, f, a, b in waves)
+
+
+# --------------------------------------------------------------------------
+# flows whose rate is affine in their own fluent
+
+def affine_rates(rates: Mapping[Fluent, Expr]) -> dict[Fluent, tuple[Expr, Expr]] | None:
+    """``(c0, c1)`` of every changing fluent x whose total rate is c0 + c1*x,
+    c0 and c1 reading no changing fluent (a room that warms towards its
+    supply air at a rate set by its air flow), or None when some rate is not
+    of that form (two fluents that drive each other, a rate in x^2)."""
+    out = {}
+    for f, rate in rates.items():
+        form = _linear(rate, set(rates))
+        if form is None or form[1].keys() - {f}:
+            return None
+        out[f] = form[0], form[1].get(f, ZERO)
+    return out
+
+
+def affine_antiderivative(rate: Expr, rates: Mapping[Fluent, Expr]) -> Expr | None:
+    """The integral from 0 to ``TIME`` of ``rate`` when every changing fluent
+    follows x' = c0 + c1*x (``affine_rates``) and ``rate`` is k0 + sum k*x
+    over them with k0, k constant in the step, exact; None otherwise. With
+    d = c0 + c1*x(0), x(t) = x(0) + d t exprel(c1 t) and the integral of x
+    is x(0) t + d t^2 exprel2(c1 t), so a coefficient c1 of 0 (a fan that is
+    off) needs no case of its own."""
+    affine = affine_rates(rates)
+    form = _linear(rate, set(rates))
+    if affine is None or form is None:
+        return None
+    k0, ks = form
+    terms = [Op("*", (k0, TIME))]
+    for f, k in ks.items():
+        c0, c1 = affine[f]
+        drift = Op("+", (c0, Op("*", (c1, f))))
+        shape = Op("exprel2", (Op("*", (c1, TIME)),))
+        terms.append(Op("*", (k, Op("+", (Op("*", (f, TIME)), Op("*", (drift, TIME, TIME, shape)))))))
+    return simplify(Op("+", tuple(terms)))
+
+
+def _linear(expr: Expr, changing: set[Fluent]) -> tuple[Expr, dict[Fluent, Expr]] | None:
+    """``expr`` as k0 + sum k*x over the fluents x in ``changing`` that it reads,
+    k0 and k reading none of them; None if it is not of that form."""
+    coefficients = {}
+    for f in sorted(fluents_of(expr) & changing, key=str):
+        p = _as_poly(expr, {f: (ZERO, Num(Fraction(1)))})
+        if p is None or len(p) > 2 or (len(p) == 2 and fluents_of(p[1]) & changing):
+            return None
+        if len(p) == 2:
+            coefficients[f] = p[1]
+    k0 = _as_poly(expr, {f: () for f in changing})
+    if k0 is None or len(k0) > 1:
+        return None
+    return (k0[0] if k0 else ZERO), coefficients

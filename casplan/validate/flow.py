@@ -5,10 +5,13 @@ The rates form an ODE ``dx/dt = f(x)``. When every rate is a polynomial in
 fluents that are solved before it (constant rates, the car's v' = a, d' = v,
 the generator's fuel' = 0.1 * ptime^2, ...) the solution is computed exactly as
 polynomials in the elapsed time, and conditions along it become polynomials
-whose roots are the instants they change. Otherwise (a fluent whose rate depends
-on itself or a cycle, or a rate that is not a polynomial) the ODE is integrated
-with an adaptive Dormand-Prince 5(4) method to a relative and absolute error of
-about 1e-10 per unit of time; conditions are then located by sampling and
+whose roots are the instants they change. When every fluent's rate is affine
+in the fluent itself with coefficients that do not change (a room that warms
+towards its supply air: x' = c0 + c1*x), each fluent is
+x(0) + (c0 + c1*x(0)) t exprel(c1 t), to the last bits. Otherwise (a cycle, a
+rate that is not a polynomial) the ODE is integrated with an adaptive
+Dormand-Prince 5(4) method to a relative and absolute error of about 1e-10
+per unit of time. In both cases conditions are located by sampling and
 bisection.
 
 ``casplan.task.dynamics`` derives the same polynomials symbolically, for the
@@ -25,7 +28,8 @@ from fractions import Fraction
 from typing import Callable, Mapping
 
 from ..limits import checkpoint
-from ..expr import DurationVar, Expr, Fluent, Num, Op, as_float, compile_expr, fluents_of
+from ..expr import INTERNAL, DurationVar, Expr, Fluent, Num, Op, as_float, compile_expr, fluents_of
+from ..task.dynamics import affine_rates
 from .conditions import value
 from .poly import FloatPoly, ZERO_POLY
 
@@ -67,7 +71,8 @@ class Flow:
             value(f, self.start)   # raises Undefined for a fluent without a value
         self._read = tuple(sorted(read - set(self.changing), key=str))
         self.polys = self._solve_polynomially()
-        if self.polys is None:
+        self.affine = self._solve_affinely() if self.polys is None else None
+        if self.polys is None and self.affine is None:
             self._integrate()
 
     # ------------------------------------------------------------ exact case
@@ -86,6 +91,15 @@ class Flow:
                     return None
                 polys[f] = rate.integral(self.start[f])
         return polys
+
+    def _solve_affinely(self) -> dict[Fluent, tuple[float, float, float]] | None:
+        """``(x(0), x'(0), c1)`` of every changing fluent when each follows
+        x' = c0 + c1*x with c0, c1 constant (``affine_rates``)."""
+        forms = affine_rates(self.derivatives)
+        if forms is None:
+            return None
+        return {f: (self.start[f], value(self.derivatives[f], self.start), value(c1, self.start))
+                for f, (_, c1) in forms.items()}
 
     def poly(self, expr: Expr) -> FloatPoly | None:
         """``expr`` along the flow as a polynomial in the elapsed time, if it is one."""
@@ -162,7 +176,7 @@ class Flow:
     def sample_times(self, until: float | None = None) -> list[float]:
         """Instants at which to sample a condition when looking for changes (up
         to ``until`` at least, the horizon by default)."""
-        if self.polys is not None:
+        if self.polys is not None or self.affine is not None:
             grid = []
         else:
             self._integrate_to(self.horizon if until is None else until)
@@ -180,6 +194,14 @@ class Flow:
         if self.polys is not None:
             for f, p in self.polys.items():
                 values[f] = p(t)
+            return values
+        if self.affine is not None:
+            exprel = INTERNAL["exprel"]
+            for f, (x0, slope, c1) in self.affine.items():
+                try:
+                    values[f] = x0 + slope * t * exprel(c1 * t)
+                except OverflowError:             # grown beyond a double
+                    values[f] = math.copysign(math.inf, slope)
             return values
         x = self._cache.get(t)
         if x is None:
