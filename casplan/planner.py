@@ -267,6 +267,8 @@ class _Search:
         self.unprintable = None   # (steps, why) of the last plan that broke once printed
         self.within_slack = None  # (Result, why): the horizon's plan valid only in VAL's slack
         self.abandoned: list[int] = []   # horizons given up after MAX_EXPANSIONS refinements
+        # horizons whose "no plan" rests on assignments the theory skipped unproven
+        self.unproven: list[int] = []
         self.approximate = False         # a plan relied on discretised flows
 
     def note(self, p: Progress) -> None:
@@ -296,7 +298,10 @@ class _Search:
             if self.deadline.passed():
                 self.note(Progress(steps, "timeout", ground, 0.0, {}))
                 return self.out_of_time(steps)
+            skipped = self.skipped()
             status, answer, solve_time = self.solver.solve(self.deadline.left())
+            if status == "unsat" and self.skipped() > skipped and steps not in self.unproven:
+                self.unproven.append(steps)
             if status != "sat":
                 self.note(Progress(steps, "timeout" if status == "timeout" else "no plan",
                                    ground, solve_time, self.statistics()))
@@ -306,6 +311,10 @@ class _Search:
                 return done
         self.abandoned.append(steps)
         return self.exhausted()
+
+    def skipped(self) -> int:
+        """Assignments the non-linear theory has skipped without a proof so far."""
+        return self.solver.nonlinear.skipped() if self.solver.nonlinear else 0
 
     def out_of_time(self, steps: int) -> Result:
         return self.slack_only(*self.within_slack) if self.within_slack else \
@@ -362,11 +371,12 @@ class _Search:
                  text: str) -> Result:
         """The Result of a plan validated as printed in ``text``."""
         contexts = self.encoding.flows.contexts
-        approximate = any(not contexts[i.context].exact for i in decoded.inflows)
+        used = [contexts[i.context] for i in decoded.inflows]
+        approximate = any(c.discretised for c in used)
         self.approximate |= approximate
-        done = self.result(found, "plan", steps, report=report, text=text,
-                           flows=f"approximate ({self.solver.approximation.describe()})"
-                           if approximate else "exact")
+        flows = f"approximate ({self.solver.approximation.describe()})" if approximate else \
+            "closed form" if any(not c.exact for c in used) else "exact"
+        done = self.result(found, "plan", steps, report=report, text=text, flows=flows)
         if self.task.metric is not None:
             done.metric, done.objective = report.metric, str(self.task.metric)
         return done
@@ -390,10 +400,8 @@ class _Search:
             message += (" stays valid once its times are printed in decimal: "
                         f"{_unprintable(*self.unprintable)}, and none was found with room "
                         "to spare")
-        elif self.abandoned:
-            message = (f"no plan found with at most {last} steps (the search gave up on "
-                       f"{_horizons(self.abandoned)} after {MAX_EXPANSIONS} refinements each, "
-                       "so a plan there is not ruled out)")
+        elif self.abandoned or self.unproven:
+            message = f"no plan found with at most {last} steps ({self.not_ruled_out()})"
         if self.ends_by_waiting():
             message += (f"; with {last} steps the goal is reached only by waiting after the last "
                         "happening, and a PDDL+ plan ends at its last happening (as in VAL; "
@@ -419,11 +427,23 @@ class _Search:
         best.optimality = optimality
         return best
 
+    def not_ruled_out(self) -> str:
+        """Why the horizons searched without a plan may still have one."""
+        why = []
+        if self.abandoned:
+            why.append(f"the search gave up on {_horizons(self.abandoned)} after "
+                       f"{MAX_EXPANSIONS} refinements each")
+        if self.unproven:
+            why.append(f"on {_horizons(self.unproven)} it skipped assignments whose "
+                       "non-linear constraints the numerical method could not decide "
+                       "(or decided only on discretised flows)")
+        return "; ".join(why) + ", so a plan there is not ruled out"
+
     def optimality(self, last: int) -> str:
         """What the search proved about the last plan once no better one was found."""
-        if self.abandoned:
-            return (f"best found with at most {last} steps (not proved optimal: the search "
-                    f"gave up on {_horizons(self.abandoned)})")
+        if self.abandoned or self.unproven:
+            return (f"best found with at most {last} steps (not proved optimal: "
+                    f"{self.not_ruled_out()})")
         if self.approximate:
             return (f"best found with at most {last} steps (not proved optimal: discretised "
                     "flows may miss plans)")

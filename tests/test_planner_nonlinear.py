@@ -153,6 +153,37 @@ def test_folders_without_a_plan_under_val_semantics(folder):
     happens once."""
     task, result = solve(folder, "p01", max_steps=6)
     assert result.status == "bound"
+    assert result.message.startswith("no plan with at most 6 steps"), result.message
+
+
+@pytest.mark.shared
+def test_no_plan_is_not_claimed_where_the_theory_skipped_assignments():
+    """hvac's temperature follows temp' = air_flow (temp_sa - temp): discretised
+    flows, on which the numerical method fails at horizon 2 and proves nothing;
+    the answer must not say that 2 steps have no plan."""
+    folder = BENCHMARKS / "hvac"
+    done = casplan("plan", folder / "domain.pddl", folder / "p01.pddl", "--semantics", "exact",
+                   "--max-steps", "2")
+    assert done.returncode == 1
+    assert "casplan: no plan found with at most 2 steps (on the horizons of " in done.stderr
+    assert "so a plan there is not ruled out" in done.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.shared
+def test_convoys_under_exact_semantics_with_proven_nogoods(tmp_path):
+    """convoys p03: the convoys roll at speed / traffic^2, constant within a
+    step but a division by discrete fluents: an integral, not a polynomial.
+    Its conflicts go to Z3 and are kept; skipped as unproven, they left the
+    search to rediscover them and it ran out of time."""
+    folder, out = BENCHMARKS / "convoys", tmp_path / "plan.txt"
+    domain, problem = folder / "domain.pddl", folder / "p03.pddl"
+    done = casplan("plan", domain, problem, "--semantics", "exact", "--time-limit", "60",
+                   "--stats", "-o", out)
+    assert done.returncode == 0, done.stderr
+    assert "casplan: plan flows: closed form" in done.stderr
+    checked = casplan("validate", domain, problem, out, "--semantics", "exact")
+    assert checked.returncode == 0 and "Plan valid" in checked.stdout, checked.stdout
 
 
 @pytest.mark.shared

@@ -46,14 +46,15 @@ def test_products_of_waves_have_no_closed_form_here():
     assert antiderivative(Op("*", (THETA, Op("cos", (THETA,)))), flows) is None
 
 
-def plan_and_validate(tmp_path, name: str) -> list[str]:
+def plan_and_validate(tmp_path, name: str, flows: str, kind: str) -> list[str]:
     """The plan ``casplan plan`` prints for DATA/name-*.pddl, accepted by
-    ``casplan validate``; --stats counts its contexts as approximate."""
+    ``casplan validate``; --stats says its plan's ``flows`` and the ``kind``
+    of its contexts."""
     domain, problem = DATA / f"{name}-domain.pddl", DATA / f"{name}-problem.pddl"
     done = casplan("plan", domain, problem, "--stats", "-o", tmp_path / "plan.txt")
     assert done.returncode == 0, done.stderr
-    assert "casplan: plan flows: approximate" in done.stderr
-    assert "(approximate)" in done.stderr
+    assert f"casplan: plan flows: {flows}" in done.stderr
+    assert f"({kind})" in done.stderr
     checked = casplan("validate", domain, problem, tmp_path / "plan.txt")
     assert checked.returncode == 0 and "Plan valid" in checked.stdout, done.stdout + checked.stdout
     return (tmp_path / "plan.txt").read_text().splitlines()
@@ -61,20 +62,20 @@ def plan_and_validate(tmp_path, name: str) -> list[str]:
 
 def test_boat_turns_onto_its_mooring(tmp_path):
     """x' = v cos(theta), y' = v sin(theta) while theta turns at 0.2 rad/s."""
-    lines = plan_and_validate(tmp_path, "boat")
+    lines = plan_and_validate(tmp_path, "boat", "closed form", "integral")
     assert [line.split(": ")[1] for line in lines] == ["(helm_over)", "(helm_amidships)", "(moor)"]
 
 
 def test_tank_that_fills_at_a_decaying_rate(tmp_path):
     """level' = 2 exp(-0.5 clock): 3 is reached at 2 ln 4."""
-    lines = plan_and_validate(tmp_path, "decay")
+    lines = plan_and_validate(tmp_path, "decay", "closed form", "integral")
     assert float(lines[-1].split(":")[0]) >= 2 * math.log(4)
 
 
 def test_pendulum_discretised_with_sin_at_every_sub_step(tmp_path):
     """omega' = -4 sin(angle) feeds back through angle' = omega: Heun's method
     with sin at every sub-step, refined until the validator accepts."""
-    plan_and_validate(tmp_path, "pendulum")
+    plan_and_validate(tmp_path, "pendulum", "approximate", "approximate")
 
 
 @pytest.mark.shared
@@ -86,4 +87,4 @@ def test_haps_without_obstacles():
     assert (BENCHMARKS / "hasp").is_dir()
     task, result = solve("hasp", "p08")
     assert_valid(task, result)
-    assert result.flows.startswith("approximate")
+    assert result.flows == "closed form"

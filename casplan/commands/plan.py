@@ -270,9 +270,9 @@ def _flow_report(result) -> list[str]:
                      f"({theory.get('z3 temporary nogoods', 0)} of them unproven or for the "
                      f"current discretisation, kept for one search only), "
                      f"{theory.get('z3 calls', 0)} Z3 calls ({theory.get('z3 unknown', 0)} "
-                     f"undecided), {theory.get('z3 numeric failures', 0)} discretised systems "
-                     f"the numerical method could not solve, {theory.get('z3 refuted by bounds', 0)} "
-                     f"systems refuted by bounds, {theory.get('z3 time', 0):.3f} s")
+                     f"undecided), {theory.get('z3 numeric failures', 0)} systems the numerical "
+                     f"method could not solve (skipped unproven), "
+                     f"{theory.get('z3 refuted by bounds', 0)} systems refuted by bounds, {theory.get('z3 time', 0):.3f} s")
     if result.plan is not None:
         lines.append(f"plan flows: {result.flows}")
     return lines

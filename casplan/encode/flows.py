@@ -166,7 +166,8 @@ def encode_flows(sources: dict[str, tuple[Rate, ...]], fluent_class: dict[Fluent
                 out.extend(f"flow_in({ctx.ident},{s})." for s in ctx.present)
                 out.extend(f"flow_out({ctx.ident},{s})." for s in ctx.absent)
                 out.extend(f"flow_copies({ctx.ident},{s},{k})." for s, k in ctx.copies)
-                note("polynomial (exact)" if ctx.exact else "discretised (approximate)", term,
+                note("polynomial (exact)" if ctx.exact else "discretised (approximate)"
+                     if ctx.discretised else "closed form (integral)", term,
                      first if len(ctx.present) + len(ctx.absent) + len(ctx.copies) == 0
                      else f"{first} with {', '.join(ctx.present) or 'no other source'}"
                           + "".join(f", {k} copies of {s}" for s, k in ctx.copies))

@@ -66,10 +66,11 @@ class NonlinearTheory:
         self.approximation = approximation      # constraints of discretised contexts
         self.linear: list[_Linear] = []
         self.literals: dict[int, None] = {}     # the distinct literals of ``linear``
-        # inflow / inflow_at atoms: literal, symbol, whether their context is exact
+        # inflow / inflow_at atoms: literal, symbol, whether their context is
+        # discretised (what is proven there holds at the current resolution only)
         self.flow_atoms: list[tuple[int, clingo.Symbol, bool]] = []
-        # derive atoms: literal, symbol, whether the value is exact (no sin, ...)
-        self.derive_atoms: list[tuple[int, clingo.Symbol, bool]] = []
+        # derive atoms: literal, symbol
+        self.derive_atoms: list[tuple[int, clingo.Symbol]] = []
         # active(S,T) atoms (for switched contexts): (source term, step) -> literal
         self.activity: dict[tuple[str, int], int] = {}
         # shared by the solver threads: an entry depends only on its key, so two
@@ -107,8 +108,8 @@ class NonlinearTheory:
                 sym = sa.symbol
                 if sym not in self._known:
                     self._known.add(sym)
-                    exact = self.flows.contexts[sym.arguments[0].number].exact
-                    self.flow_atoms.append((init.solver_literal(sa.literal), sym, exact))
+                    discretised = self.flows.contexts[sym.arguments[0].number].discretised
+                    self.flow_atoms.append((init.solver_literal(sa.literal), sym, discretised))
         if any(c.switched for c in self.flows.contexts.values()):
             for sa in init.symbolic_atoms.by_signature("active", 2):
                 source, step = sa.symbol.arguments
@@ -117,8 +118,7 @@ class NonlinearTheory:
             sym = sa.symbol
             if sym not in self._known:
                 self._known.add(sym)
-                exact = not self.derived[sym.arguments[0].arguments[0].number].numeric
-                self.derive_atoms.append((init.solver_literal(sa.literal), sym, exact))
+                self.derive_atoms.append((init.solver_literal(sa.literal), sym))
 
     def check(self, control: clingo.PropagateControl) -> None:
         true = control.assignment.is_true
@@ -143,18 +143,16 @@ class NonlinearTheory:
                     reason += [lit if true(lit) else -lit for lit in c.conditions]
                 system.add(self._linear(index, c, present), c.op, 1 << len(reasons))
                 reasons.append(reason)
-        for lit, sym, exact in flows:
+        for lit, sym, discretised in flows:
             active, switches = self._switches(sym, true)
-            for poly, op, defines in self._flow(sym, exact, active):
+            for poly, op, defines in self._flow(sym, active):
                 system.add(poly, op, 1 << len(reasons), defines)
-            if not exact:
+            if discretised:
                 approximate |= 1 << len(reasons)
             reasons.append([lit, *switches])
-        for lit, sym, exact in derives:
+        for lit, sym in derives:
             for poly, op, defines in self._derive(sym):
                 system.add(poly, op, 1 << len(reasons), defines)
-            if not exact:
-                approximate |= 1 << len(reasons)
             reasons.append([lit])
         conflict, proven, self.solutions[thread] = self._solve(system.reduce(), bool(approximate),
                                                               counts)
@@ -165,7 +163,8 @@ class NonlinearTheory:
         nogood = sorted({-lit for i in range(conflict.bit_length()) if conflict >> i & 1
                          for lit in reasons[i]})
         # a conflict that was not proven, or involves a discretised flow (so it
-        # holds at this resolution only), is forgotten after this search
+        # holds at this resolution only), is forgotten after this search: the
+        # search's "no plan" then proves nothing (``skipped``)
         temporary = not proven or bool(conflict & approximate)
         counts["temporary nogoods"] += temporary
         if control.add_clause(nogood, tag=temporary):
@@ -205,10 +204,11 @@ class NonlinearTheory:
         found = numeric(residual.constraints, start, margin)
         if found is not None:
             return None, True, residual.values(found)
-        if approximate:
-            # Z3 rarely decides these within a second, and nlsat can then run on
-            # for long after its timeout; what it would prove holds only at this
-            # resolution anyway: a failure skips the assignment for this search
+        if approximate or _calls(residual.constraints):
+            # Z3 cannot evaluate sin, cos or exp; on discretised flows it rarely
+            # decides within a second, nlsat can then run on for long after its
+            # timeout, and what it would prove holds only at this resolution
+            # anyway: a failure skips the assignment for this search
             counts["numeric failures"] += 1
             return all_reasons(residual.constraints), False, None
         counts["z3 calls"] += 1
@@ -259,17 +259,17 @@ class NonlinearTheory:
                     active.append(source)
         return tuple(active), literals
 
-    def _flow(self, sym: clingo.Symbol, exact: bool, active: tuple[str, ...] = ()) \
+    def _flow(self, sym: clingo.Symbol, active: tuple[str, ...] = ()) \
             -> list[tuple[RationalPoly, str, str | None]]:
         """The constraints of ``inflow(X,T)`` (the contribution of context X in
         step T) or ``inflow_at(X,x,T,P,Q)`` (the same up to P/Q of step T);
         ``active``: the sources of a switched context active in the step."""
-        key = (sym, active) if exact else (sym, active, self.approximation.substeps)
+        args = [a.number for a in sym.arguments]
+        ctx = self.flows.contexts[args[0]]
+        key = (sym, active, self.approximation.substeps) if ctx.discretised else (sym, active)
         found = self.cache.get(key)
         if found is not None:
             return found
-        args = [a.number for a in sym.arguments]
-        ctx = self.flows.contexts[args[0]]
         if sym.name == "inflow":
             step, at, fraction = args[1], args[1], Fraction(1)
         else:
@@ -296,11 +296,21 @@ class NonlinearTheory:
             found = self.cache[sym] = constraints(derived, sym.arguments[1])
         return found
 
+    def skipped(self) -> int:
+        """How many assignments the searches so far skipped without a proof
+        (temporary nogoods), over the solver threads."""
+        return sum(c["temporary nogoods"] for c in self.counters)
+
     def statistics(self) -> dict:
         """The counters summed over the solver threads (time: the threads' total,
         more than the wall time when they check at once)."""
         total = {k: sum(c[k] for c in self.counters) for k in COUNTERS}
         return {k: round(v, 4) if isinstance(v, float) else v for k, v in total.items()}
+
+
+def _calls(constraints) -> bool:
+    """Whether ``constraints`` call sin, cos, exp, ... (casplan/solve/polynomial.py)."""
+    return any(P.called(x) for p, *_ in constraints for m in p for x, _ in m)
 
 
 def _solve_linear(constraints) -> dict[str, Fraction] | None:
