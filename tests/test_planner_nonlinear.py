@@ -159,13 +159,14 @@ def test_folders_without_a_plan_under_val_semantics(folder):
 @pytest.mark.shared
 def test_no_plan_is_not_claimed_where_the_theory_skipped_assignments():
     """hvac's temperature follows temp' = air_flow (temp_sa - temp): a closed
-    form with exprel2, on which the numerical method fails at horizon 2 and
-    proves nothing; the answer must not say that 2 steps have no plan."""
+    form with exprel, which bounds refute up to horizon 2 but on which the
+    numerical method fails at horizon 3 and proves nothing; the answer must
+    not say that 3 steps have no plan."""
     folder = BENCHMARKS / "hvac"
     done = casplan("plan", folder / "domain.pddl", folder / "p01.pddl", "--semantics", "exact",
-                   "--max-steps", "2")
+                   "--max-steps", "3")
     assert done.returncode == 1
-    assert "casplan: no plan found with at most 2 steps (on the horizon of 2 steps " in done.stderr
+    assert "casplan: no plan found with at most 3 steps (on the horizon of 3 steps " in done.stderr
     assert "so a plan there is not ruled out" in done.stderr
 
 

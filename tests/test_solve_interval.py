@@ -50,6 +50,40 @@ def test_durations_bound_what_the_end_times_alone_do_not():
     assert interval.refute(residual(2)) is None
 
 
+def test_an_end_time_is_bounded_by_its_own_constraints_too():
+    """tend(1) <= 9.99 bounds the last step, from there to 10, from below,
+    though the sum of the two durations, each up to 9.99, would not: u =
+    10 - tend(1) + v^2 with v in [1, 2] is not 0."""
+    u, v = P.variable("u"), P.variable("v")
+    system = System()
+    system.add(P.variable("tend(0)"), GE, 1)
+    system.add(P.add(P.linear({"tend(1)": Fraction(1), "tend(0)": Fraction(-1)}),
+                     P.constant(Fraction(-1, 100))), GE, 2)
+    system.add(P.add(P.variable("tend(1)"), P.constant(Fraction(-999, 100))), LE, 4)
+    system.add(P.add(v, P.constant(-1)), GE, 8)
+    system.add(P.add(v, P.constant(-2)), LE, 16)
+    system.add(P.add(u, P.add(P.add(P.constant(10), P.variable("tend(1)"), Fraction(-1)),
+                              P.mul(v, v)), Fraction(-1)), EQ, 32, "u")
+    system.add(u, LE, 64)
+    conflict = interval.refute(system.reduce().constraints)
+    assert conflict is not None and conflict & (4 | 32 | 64) == 4 | 32 | 64
+
+
+def test_a_linear_check_on_defined_values_narrows_them():
+    """a = x^2 + 1 and b = x^2 with x in [0, 1]; a + b <= 1 leaves b = 0, so
+    c = b * x >= 1/2 is refuted, though b alone could reach it."""
+    x, a, b, c = (P.variable(n) for n in "xabc")
+    system = System()
+    system.add(x, GE, 1)
+    system.add(P.add(x, P.constant(-1)), LE, 2)
+    system.add(P.add(a, P.add(P.mul(x, x), P.constant(1)), Fraction(-1)), EQ, 4, "a")
+    system.add(P.add(b, P.mul(x, x), Fraction(-1)), EQ, 8, "b")
+    system.add(P.add(P.add(a, b), P.constant(-1)), LE, 16)
+    system.add(P.add(c, P.mul(b, x), Fraction(-1)), EQ, 32, "c")
+    system.add(P.add(c, P.constant(Fraction(-1, 2))), GE, 64)
+    assert interval.refute(system.reduce().constraints) is not None
+
+
 coefficient = st.fractions(min_value=-20, max_value=20, max_denominator=50)
 point = st.fractions(min_value=-3, max_value=3, max_denominator=7)
 

@@ -93,7 +93,9 @@ class Approximation:
 
         if ctx.integral is not None:
             # the integral itself: no sub-steps, so no bound on the step either
-            contribution = P.of_expr(ctx.integral, {**start, TIME: duration}, auxiliary)
+            elapsed = f"x(w,{ctx.ident},{at},{len(out)})"
+            out.append((P.add(P.variable(elapsed), duration, Fraction(-1)), EQ, elapsed))
+            contribution = P.of_expr(ctx.integral, {**start, TIME: P.variable(elapsed)}, auxiliary)
             out.append((P.add(P.variable(target), contribution, Fraction(-1)), EQ, target))
             return out
         flows = closed_form(ctx.rates)

@@ -50,16 +50,24 @@ def refute(constraints) -> int | None:
     defined = {x for x, _ in order}
     checks = [(p, op, reasons) for p, op, reasons, defines in constraints if defines is None]
     bounds = _Bounds(_end_times(constraints, defined))
-    found = bounds.linear([(bounds.in_durations(p), op, reasons) for p, op, reasons in checks
-                           if P.degree(p) <= 1 and not P.variables(p) & defined])
+    free = [c for c in checks if P.degree(c[0]) <= 1 and not P.variables(c[0]) & defined]
+    linear = [(bounds.in_durations(p), op, reasons) for p, op, reasons in free]
+    found = bounds.linear(linear)
     if found is not None:
         return found
-    bounds.add_end_times()
-    single: dict[str, list] = {}
+    # a linear check narrows its variables once the last defined one it reads has bounds
+    position = {x: i for i, (x, _) in enumerate(order)}
+    narrowing: dict[str, list] = {}
     for c in checks:
-        names = P.variables(c[0])
-        if len(names) == 1 and P.degree(c[0]) == 1 and names <= defined:
-            single.setdefault(next(iter(names)), []).append(c)
+        names = P.variables(c[0]) & defined
+        if names and P.degree(c[0]) == 1:
+            narrowing.setdefault(max(names, key=position.get), []).append(c)
+
+    bounds.add_end_times()
+    for c in free:                  # on the end times themselves, tighter than their sums
+        found = bounds.narrow(c)
+        if found is not None:
+            return found
     for x, p in order:
         called = P.called(x)
         if called:
@@ -70,7 +78,7 @@ def refute(constraints) -> int | None:
         if value is None:
             return reasons
         bounds.set(x, value, reasons)
-        for c in single.get(x, ()):
+        for c in narrowing.get(x, ()):
             found = bounds.narrow(c)
             if found is not None:
                 return found
@@ -90,6 +98,7 @@ class _Bounds:
         self.values: dict[str, Interval] = {}
         self.reasons: dict[str, int] = {}
         self.ends = {x: j for j, x in enumerate(ends)}
+        self.names = ends
         self.durations = [f"dt({j})" for j in range(len(ends))]
 
     def get(self, x: str) -> Interval:
@@ -147,10 +156,10 @@ class _Bounds:
         for mono, c in p.items():
             end = None
             for item in mono:
+                if item[0] == skip:
+                    break
                 if item[0] in ends:
                     end = item if end is None else ()
-                elif item[0] == skip:
-                    break
             else:
                 if end and end[1] == 1:
                     rest = tuple(item for item in mono if item is not end)
@@ -164,6 +173,11 @@ class _Bounds:
                 lo, hi = _down(lo + term[0]), _up(hi + term[1])
         for rest, weights in linear.items():
             form = self._form(weights)
+            direct = 0.0, 0.0           # the end times' own bounds may be tighter
+            for j, c in weights.items():
+                term = _mul(_constant(c), values.get(self.names[j], EVERYTHING))
+                direct = _down(direct[0] + term[0]), _up(direct[1] + term[1])
+            form = max(form[0], direct[0]), min(form[1], direct[1])
             for x, n in rest:
                 form = _mul(form, _power(values.get(x, EVERYTHING), n))
             lo, hi = _down(lo + form[0]), _up(hi + form[1])

@@ -272,19 +272,34 @@ def affine_antiderivative(rate: Expr, rates: Mapping[Fluent, Expr]) -> Expr | No
     over them with k0, k constant in the step, exact; None otherwise. With
     d = c0 + c1*x(0), x(t) = x(0) + d t exprel(c1 t) and the integral of x
     is x(0) t + d t^2 exprel2(c1 t), so a coefficient c1 of 0 (a fan that is
-    off) needs no case of its own."""
+    off) needs no case of its own. A rate that is x's whole rate (its only
+    source) contributes x(t) - x(0) = d t exprel(c1 t): the same value
+    (exprel(z) = 1 + z exprel2(z)) without the difference of terms that
+    cancel as c1 t grows, which interval bounds could not see through."""
     affine = affine_rates(rates)
     form = _linear(rate, set(rates))
     if affine is None or form is None:
         return None
     k0, ks = form
+    if len(ks) == 1 and (k0, *ks.values()) == affine[next(iter(ks))]:
+        f = next(iter(ks))
+        return simplify(Op("*", (_drift(f, *affine[f]), TIME, _shape("exprel", affine[f][1]))))
     terms = [Op("*", (k0, TIME))]
     for f, k in ks.items():
-        c0, c1 = affine[f]
-        drift = Op("+", (c0, Op("*", (c1, f))))
-        shape = Op("exprel2", (Op("*", (c1, TIME)),))
+        drift = _drift(f, *affine[f])
+        shape = _shape("exprel2", affine[f][1])
         terms.append(Op("*", (k, Op("+", (Op("*", (f, TIME)), Op("*", (drift, TIME, TIME, shape)))))))
     return simplify(Op("+", tuple(terms)))
+
+
+def _drift(f: Fluent, c0: Expr, c1: Expr) -> Expr:
+    """The rate of ``f`` at the start of the step: c0 + c1 * f."""
+    return Op("+", (c0, Op("*", (c1, f))))
+
+
+def _shape(function: str, c1: Expr) -> Expr:
+    """exprel or exprel2 of c1 * TIME."""
+    return Op(function, (Op("*", (c1, TIME)),))
 
 
 def _linear(expr: Expr, changing: set[Fluent]) -> tuple[Expr, dict[Fluent, Expr]] | None:
