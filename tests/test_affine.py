@@ -16,6 +16,7 @@ from casplan.solve import interval
 from casplan.solve import polynomial as P
 from casplan.solve.system import EQ, GE, LE, System
 from casplan.task.dynamics import TIME, affine_antiderivative, affine_rates
+from casplan.validate.flow import Flow
 from tests.helpers import casplan, integrate
 
 DATA = Path(__file__).parent / "data" / "affine"
@@ -74,6 +75,22 @@ def test_coupled_or_quadratic_rates_are_not_affine():
     assert affine_rates({x: Op("neg", (Op("*", (x, x)),))}) is None
     assert affine_antiderivative(Op("*", (x, x)), {x: Op("neg", (x,))}) is None
     assert affine_rates({x: Op("*", (FAN, Op("-", (SUPPLY, x))))})[x] is not None
+
+
+def test_validator_follows_the_closed_form():
+    """The validator's flow of temp' = fan (supply - temp) and clock' = 1 is
+    supply - (supply - temp) e^(-fan t) to the last bits, a fan of 0 and a
+    room already at its supply air included; no Dormand-Prince steps."""
+    clock = Fluent("clock")
+    for fan, temp in ((0.5, 15.0), (0.0, 15.0), (3.0, 24.0), (40.0, 10.0)):
+        flow = Flow({TEMP: temp, SUPPLY: 24.0, FAN: fan, clock: 0.0},
+                    {TEMP: WARMING, clock: num(1)}, 10.0)
+        for t in (0.0, 1e-9, 0.37, 10.0):
+            values = flow.at(t)
+            assert values[TEMP] == pytest.approx(24 - (24 - temp) * math.exp(-fan * t),
+                                                 rel=1e-15, abs=1e-14)
+            assert values[clock] == t
+        assert flow.polys is None and not hasattr(flow, "_steps")
 
 
 @settings(max_examples=60, deadline=None)

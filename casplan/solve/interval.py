@@ -65,6 +65,8 @@ def refute(constraints) -> int | None:
 
     bounds.add_end_times()
     for c in free:                  # on the end times themselves, tighter than their sums
+        if not P.variables(c[0]) & bounds.ends.keys():
+            continue
         found = bounds.narrow(c)
         if found is not None:
             return found

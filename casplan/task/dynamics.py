@@ -6,7 +6,10 @@ the ODE system x' = sum of the active rates. When that system is triangular
 and every rate is a polynomial, each fluent is a polynomial in the time t since
 the step began, whose coefficients are expressions in the fluents' values at
 the start of the step: x(t) = x(0) + integral of its rate. That polynomial is
-exact, so an encoding built on it has no discretisation error.
+exact, so an encoding built on it has no discretisation error. Two more
+cases have exact integrals with functions that only the numerical method
+evaluates: sin, cos and exp of arguments linear in t (``antiderivative``), and
+rates affine in their own fluent, x' = c0 + c1*x (``affine_antiderivative``).
 """
 from __future__ import annotations
 

@@ -199,7 +199,7 @@ class Flow:
             exprel = INTERNAL["exprel"]
             for f, (x0, slope, c1) in self.affine.items():
                 try:
-                    values[f] = x0 + slope * t * exprel(c1 * t)
+                    values[f] = x0 + slope * t * exprel(c1 * t) if slope else x0
                 except OverflowError:             # grown beyond a double
                     values[f] = math.copysign(math.inf, slope)
             return values
