@@ -1,9 +1,11 @@
 """Discretised flows: the contribution of a context that has no polynomial closed form.
 
-When the context's fluents have closed forms and the rate along them is a
-polynomial in the time plus multiples of sin, cos or exp of an argument linear
-in it (a heading that turns at a constant rate; casplan.task.dynamics), the
-contribution is that integral, exact, and the step is not split. Otherwise,
+When the contribution has a closed form that is no polynomial
+(casplan.task.dynamics: a polynomial in the time plus multiples of sin, cos or
+exp of an argument linear in it, as a heading that turns at a constant rate; a
+rate affine in its own fluent, as a room that warms towards its supply air; a
+division by fluents constant in the step), it is that integral, exact, and the
+step is not split. Otherwise,
 over a step of duration dt the context's fluents follow x' = F(x); the step is
 split into m sub-steps of h = dt/m, and h is bounded by a length H (so that an
 explicit method stays stable and close: the search would otherwise use the
@@ -19,8 +21,7 @@ sources): substituted into each other, their polynomials would double in
 degree at every sub-step and every step. A division or square root gets an
 auxiliary variable (w*b = a; w^2 = a, w >= 0); a sin, cos, exp or log one for
 its argument (u = a) and a call of it (casplan.solve.polynomial.call), which
-only the numerical solver evaluates: these contexts are approximate, and
-their systems never go to Z3. The planner halves H and doubles m (so that
+only the numerical solver evaluates: systems with calls never go to Z3. The planner halves H and doubles m (so that
 steps may stay as long) when the validator rejects a plan that used a
 discretised step (``refine``).
 """
