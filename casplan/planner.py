@@ -35,6 +35,7 @@ from .refine.answer import Decoded, decode, timed_plan
 from .refine.expansion import KINDS, Refinement, Refiner
 from .semantics import SEMANTICS, VAL, Semantics, semantics as semantics_named
 from .solve.lpx import IncrementalSolver
+from .task.analysis import blocked_goal
 from .task.model import TOTAL_TIME, Task
 from .validate import read_plan, refused_initial_event, validate
 from .validate.report import Report
@@ -384,7 +385,9 @@ class _Search:
             self.solver.refine(step.text, step.parts)
 
     def no_plan(self, last: int) -> Result:
-        """The answer when no horizon up to ``last`` has a plan, and why if known."""
+        """The answer when no horizon up to ``last`` has a plan, and why if known:
+        a reason no plan can exist at all, or one that plans ending by waiting
+        would not have."""
         message = f"no plan with at most {last} steps"
         if self.unprintable is not None:
             message += (" stays valid once its times are printed in decimal: "
@@ -394,7 +397,10 @@ class _Search:
             message = (f"no plan found with at most {last} steps (the search gave up on "
                        f"{_horizons(self.abandoned)} after {MAX_EXPANSIONS} refinements each, "
                        "so a plan there is not ruled out)")
-        if self.ends_by_waiting():
+        blocked = blocked_goal(self.task)
+        if blocked is not None:
+            message += f"; no plan exists at all: {blocked}"
+        elif self.ends_by_waiting():
             message += (f"; with {last} steps the goal is reached only by waiting after the last "
                         "happening, and a PDDL+ plan ends at its last happening (as in VAL; "
                         "--semantics exact lets it end by waiting)")

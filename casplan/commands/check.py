@@ -1,6 +1,6 @@
 """Read and ground a PDDL+ domain and problem and summarise the ground task:
-objects, ground operators, fluents by class, and the features a planner must
-handle; then every construct the encoding refuses, each as an error at its
+objects, ground operators, fluents by class, the features a planner must
+handle and the fluents that never have a value; then every construct the encoding refuses, each as an error at its
 place (exit status 2 when there is any)."""
 from __future__ import annotations
 
@@ -46,6 +46,8 @@ def run(args) -> int:
         "rates              " + ", ".join(f"{n} {k}" for k, n in s.rates.items()),
         "functions          " + (", ".join(s.functions) or "none beyond + - *"),
         "features           " + (", ".join(s.features) or "none"),
+        "never defined      " + (f"{len(s.undefined)} fluents: " + ", ".join(s.undefined[:6])
+                                 + (", ..." if len(s.undefined) > 6 else "") if s.undefined else "none"),
     ]
     print("\n".join(lines))
     return _refusals(task)
