@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import importlib.util
+import os
 import re
 import shlex
 import shutil
@@ -24,6 +25,7 @@ from casplan.bench.report import splice
 from casplan.cli import main
 
 from .corpus import BENCHMARKS, VALIDATION
+from .helpers import casplan
 
 DATA = Path(__file__).parent / "data" / "bench"
 NO_VOCABULARY = Vocabulary(frozenset(), frozenset())
@@ -343,3 +345,13 @@ def test_casplan_runs_get_the_threads_of_their_share_of_the_cores():
     from casplan.bench.session import DEFAULT_CASPLAN, casplan_planner
     planner = casplan_planner(DEFAULT_CASPLAN, "cumulative", None, threads=1)
     assert " --threads 1" in planner.command and " --threads 1" in planner.confirm_command
+
+
+@pytest.mark.skipif(not hasattr(os, "sched_setaffinity"), reason="no CPU affinity here")
+def test_bench_and_plan_count_the_cores_this_process_may_use():
+    """Under an affinity of one core (as taskset or a container gives), bench
+    runs one job at a time and plan searches with one thread."""
+    one = lambda: os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+    for command in ("bench", "plan"):
+        shown = " ".join(casplan(command, "--help", preexec_fn=one).stdout.split())
+        assert "the cores this process may use, here 1" in shown, command

@@ -1,6 +1,7 @@
 """What the sub-commands share: argument types that refuse meaningless numbers
 while argparse reads them (a usage message and exit status 2, before any file
-is read), and the check of an output path before the work whose result it keeps.
+is read), the check of an output path before the work whose result it keeps,
+and the count of the cores a run may use.
 
 Each command imports the stages it runs inside its ``run``, not at the top of
 its module: ``casplan --help`` imports every command's module."""
@@ -11,6 +12,15 @@ import math
 import os
 
 from ..errors import CasplanError
+
+
+def cores() -> int:
+    """The cores this process may run on (its CPU affinity, which a container or
+    ``taskset`` may limit below the machine's count)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:          # no affinity on this platform
+        return os.cpu_count() or 1
 
 
 def positive_int(text: str) -> int:

@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 from ..errors import CasplanError, warn
+from . import cores
 
 HELP = "run casplan and its peers on benchmark folders and report times, memory and coverage"
 
@@ -33,8 +34,9 @@ def configure(parser) -> None:
                         help="the horizon in fixed mode; the largest horizon in cumulative mode")
     parser.add_argument("--time-limit", type=float, default=60.0, metavar="S",
                         help="wall seconds per run, for the planner and the validator (default 60)")
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, metavar="N",
-                        help="runs at a time (default: the number of cores)")
+    parser.add_argument("--jobs", type=int, default=cores(), metavar="N",
+                        help="runs at a time (default: the cores this process may use, here "
+                             f"{cores()})")
     parser.add_argument("--out", default="bench/out", metavar="DIR",
                         help="where runs.csv, report.md and the plots go (default bench/out)")
     parser.add_argument("--logs", metavar="DIR",
@@ -80,7 +82,7 @@ def run(args) -> int:
         raise CasplanError("--time-limit must be positive, --jobs at least 1, --steps not negative")
     within = optimise_within(args.time_limit) if args.optimise else None
     # runs at a time share the cores: each casplan searches with its share
-    threads = max(1, (os.cpu_count() or 1) // args.jobs)
+    threads = max(1, cores() // args.jobs)
     planners = [casplan_planner(args.casplan_command or DEFAULT_CASPLAN, args.mode, args.steps, within,
                                 args.semantics, threads)]
     planners += [peer_planner(spec) for spec in args.peer]

@@ -13,7 +13,7 @@ import time
 
 from ..errors import CasplanError
 from ..expr import format_number
-from . import check_output, positive_int, positive_number
+from . import check_output, cores, positive_int, positive_number
 
 HELP = "find a validated plan for DOMAIN and PROBLEM"
 # seconds of one search before the next ones use --threads: a second thread
@@ -77,15 +77,6 @@ def configure(parser) -> None:
                              f"{cores()}; 1 for the same plan every run)")
     parser.add_argument("--stats", action="store_true", help="sizes and times of every stage on stderr")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
-
-
-def cores() -> int:
-    """The cores this process may run on (its CPU affinity, which a container or
-    ``taskset`` may limit below the machine's count)."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:          # no affinity on this platform
-        return os.cpu_count() or 1
 
 
 def run(args) -> int:
