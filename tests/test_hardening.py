@@ -22,6 +22,7 @@ from casplan.encode.facts import encode
 from casplan.task import load_task
 from casplan.expr import Num, Op, simplify
 from tests.corpus import BENCHMARKS, VALIDATION
+from tests.helpers import casplan
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
 from many_tanks import problem as many_tanks  # noqa: E402
@@ -228,6 +229,60 @@ def test_a_validation_that_reads_a_value_nowhere_given_names_the_problem(tmp_pat
     err = refused(("validate", tank / "domain.pddl", problem, plan),
                   location=f"{problem}: error: the fluent (sqrtvolinit tank1) is read at time 0")
     assert "but has no value" in err
+
+
+def test_a_durative_action_ending_beyond_the_range_of_numbers_is_an_error_in_the_plan(tmp_path):
+    """Its end, 1e308 + 1.8e308, once met float() in the validator
+    (OverflowError: integer division result too large for a float)."""
+    coffee = BENCHMARKS / "coffee"
+    plan = tmp_path / "plan.txt"
+    plan.write_text("0: (heatwater water1)\n"
+                    "1e308: (makecoffee coffee1 water1) [1.7976931348623157e308]\n")
+    refused(("validate", coffee / "domain.pddl", coffee / "p01.pddl", plan),
+            "(makecoffee coffee1 water1) ends at about 2.8e308 (its time plus its duration), which "
+            "is too large: casplan takes magnitudes up to 1.8e308", location=f"{plan}:2:")
+
+
+def test_a_negative_number_to_a_fractional_power_is_nan_as_in_val(tmp_path):
+    """Python's ** gave a complex number, which no comparison takes (TypeError);
+    C's pow, VAL's, gives nan, and a comparison with nan is false."""
+    car = BENCHMARKS / "car-nonlinear"
+    domain = edited(tmp_path, car / "domain.pddl", "(>= (v) (* -1 (max_speed)))",
+                    "(>= (^ (- (v) 1) 0.5) -1)")
+    plan = tmp_path / "plan.txt"
+    plan.write_text("0: (start_car)\n")
+    status, out, err = run("validate", domain, car / "p01.pddl", plan)
+    assert status == 1 and "Traceback" not in err
+    assert ("invariant: the invariant (>= (^ (- (v) 1) 0.5) -1) (where (v) = 0) of speed_limit "
+            "is false at time 0") in out
+
+
+def test_a_cubic_condition_over_a_horizon_beyond_doubles_gets_a_verdict(tmp_path):
+    """The validator's root finder scaled its zero test by hi ** degree, which
+    overflows for a cubic over 1e200 s (OverflowError: Numerical result out of range)."""
+    car = BENCHMARKS / "car-linear"
+    domain = edited(tmp_path, car / "domain.pddl", "(>= (v) 100)", "(>= (* (d) (v)) 1e300)")
+    plan = tmp_path / "plan.txt"
+    plan.write_text("0: (accelerate)\n1e200: (decelerate)\n")
+    status, out, err = run("validate", domain, car / "p01.pddl", plan)
+    assert status == 1 and "Traceback" not in err, err
+    assert "Plan invalid" in out
+
+
+@pytest.mark.parametrize("power, limit", [("(^ (v) 999)", "1"), ("(^ (v) (up_limit))", "1e300")])
+def test_a_power_of_a_changing_fluent_too_high_for_a_polynomial_gets_a_verdict(
+        tmp_path, power, limit):
+    """A polynomial in time of degree 999 overflowed the stack of the root
+    finder (RecursionError); one of degree 1e300 (the exponent a static fluent,
+    which no parse-time limit sees) was being multiplied out for ever."""
+    car = BENCHMARKS / "car-linear"
+    domain = edited(tmp_path, car / "domain.pddl", "(>= (v) 100)", f"(>= {power} 100)")
+    problem = edited(tmp_path, car / "p01.pddl", "(= (up_limit) 1)", f"(= (up_limit) {limit})")
+    plan = tmp_path / "plan.txt"
+    plan.write_text("0: (accelerate)\n1: (decelerate)\n")
+    done = casplan("validate", domain, problem, plan)
+    assert done.returncode == 1 and "Traceback" not in done.stderr, done.stderr
+    assert "goal-not-satisfied" in done.stdout
 
 
 @pytest.mark.slow

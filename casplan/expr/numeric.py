@@ -135,8 +135,18 @@ def rough(value: Fraction) -> str:
     """``value`` for a message, also where a double cannot hold it."""
     if in_range(value):
         return format_number(value)
-    bits = abs(value.numerator).bit_length() - value.denominator.bit_length()
-    return f"{'-' if value < 0 else ''}about 1e{round(bits * math.log10(2))}"
+    magnitude = abs(value)
+    bits = magnitude.numerator.bit_length() - magnitude.denominator.bit_length()
+    exponent = math.floor(bits * math.log10(2))     # within one of the decimal exponent
+    mantissa = float(magnitude / Fraction(10) ** exponent)
+    while mantissa >= 10:
+        mantissa, exponent = mantissa / 10, exponent + 1
+    while mantissa < 1:
+        mantissa, exponent = mantissa * 10, exponent - 1
+    shown = round(mantissa, 1)
+    if shown == 10:
+        shown, exponent = 1, exponent + 1
+    return f"{'-' if value < 0 else ''}about {shown:g}e{exponent}"
 
 
 def apply_float(op: str, args: list[float]) -> float:
@@ -155,7 +165,7 @@ def apply_float(op: str, args: list[float]) -> float:
     if op == "/":
         return args[0] / args[1]
     if op == "^":
-        return args[0] ** args[1]
+        return math.pow(args[0], args[1])   # as C's pow: never complex (** is, for (-1) ** 0.5)
     if op in INTERNAL:
         return INTERNAL[op](args[0])
     return getattr(math, "fabs" if op == "abs" else op)(args[0])

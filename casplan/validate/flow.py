@@ -37,6 +37,10 @@ MAX_STEPS = 50_000         # attempted steps of one flow, which bound its time
 # values beyond
 MAX_FORCED = 100
 SAMPLES = 256           # conditions are sampled at least this often over an interval
+# the highest degree of a polynomial in time (roots are found by recursion on
+# the derivatives); a higher one, (^ (v) 999) or (^ (v) (n)) with n = 1e300,
+# is left to the numerical method
+MAX_DEGREE = 32
 
 
 def bind_duration(expr: Expr, duration: Fraction) -> Expr:
@@ -231,6 +235,8 @@ def to_poly(expr: Expr, polys: Mapping[Fluent, FloatPoly],
     if op == "neg":
         return -args[0]
     if op == "*":
+        if sum(max(a.degree, 0) for a in args) > MAX_DEGREE:
+            return None
         out = FloatPoly.of(1.0)
         for a in args:
             out = out * a
@@ -240,7 +246,7 @@ def to_poly(expr: Expr, polys: Mapping[Fluent, FloatPoly],
         return FloatPoly.of(*(c / divisor for c in args[0].coeffs))
     if op == "^" and args[1].degree <= 0:
         n = args[1].coeffs[0] if args[1].coeffs else 0.0
-        if n >= 0 and n == int(n):
+        if 0 <= n <= MAX_DEGREE and n == int(n) and max(args[0].degree, 0) * n <= MAX_DEGREE:
             return args[0].power(int(n))
     return None
 

@@ -11,9 +11,9 @@ from __future__ import annotations
 from fractions import Fraction
 
 from ..errors import CasplanError
-from ..plan import Plan
+from ..plan import Plan, PlanStep
 from ..record import record
-from ..expr import TRUE, Condition
+from ..expr import TRUE, Condition, in_range, out_of_range, rough
 from ..task.model import DurativeAction, Effect, Task
 
 
@@ -72,11 +72,25 @@ def snaps_of(task: Task, plan: Plan) -> list[Snap]:
             if step.duration is None or step.duration < 0:
                 raise CasplanError(f"the durative action ({step.name}) at time {step.time} "
                                    "needs a duration of at least 0")
+            beyond = end_beyond_range(step)
+            if beyond is not None:
+                raise CasplanError(beyond)
             snaps.append(Snap("start", op, step.time, index, step.duration))
             snaps.append(Snap("end", op, step.time + step.duration, index, step.duration))
         else:
             snaps.append(Snap("action", op, step.time, index))
     return sorted(snaps, key=lambda s: s.time)
+
+
+def end_beyond_range(step: PlanStep) -> str | None:
+    """Why the end of a durative step (its time plus its duration, each within
+    casplan's range of numbers) is not, or None: times become floats along
+    the way."""
+    end = step.time + (step.duration or 0)
+    if in_range(end):
+        return None
+    return (f"({step.name}) ends at {rough(end)} (its time plus its duration), which is "
+            f"{out_of_range(end)}")
 
 
 def happenings(task: Task, plan: Plan, tolerance: float) -> list[Happening]:

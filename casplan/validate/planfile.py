@@ -23,6 +23,7 @@ from ..plan import Plan, PlanStep
 from ..semantics import VAL, Semantics
 from ..expr import decimal
 from ..task.model import DurativeAction, Task
+from .happenings import end_beyond_range
 
 
 
@@ -144,7 +145,11 @@ def _read_step(line: str, number: int, name: str, task: Task) -> PlanStep:
         if duration != 0:
             raise error(f"'{words[0]}' is instantaneous: it takes no duration", duration_field[1])
         duration = None
-    return PlanStep(time, action_name, duration, number)
+    step = PlanStep(time, action_name, duration, number)
+    beyond = end_beyond_range(step)
+    if beyond is not None:
+        raise error(beyond, duration_field[1])
+    return step
 
 
 def _fields(line: str) -> tuple[tuple[str, int], tuple[str, int], tuple[str | None, int]]:

@@ -91,7 +91,10 @@ def real_roots(p: FloatPoly, lo: float, hi: float) -> list[float]:
         rs = sorted({(-b - math.sqrt(d)) / (2 * a), (-b + math.sqrt(d)) / (2 * a)})
         return [r for r in rs if lo <= r <= hi]
     points = [lo] + real_roots(p.derivative(), lo, hi) + [hi]
-    scale = max(abs(c) for c in p.coeffs) * max(1.0, abs(lo), abs(hi)) ** p.degree
+    try:
+        scale = max(abs(c) for c in p.coeffs) * max(1.0, abs(lo), abs(hi)) ** p.degree
+    except OverflowError:       # beyond doubles no value is near 0 by rounding: a root changes sign
+        scale = 0.0
     roots: list[float] = []
     for a, b in zip(points, points[1:]):
         fa, fb = p(a), p(b)
