@@ -6,14 +6,18 @@ time per run.
 
 The commands run in this process (``casplan.cli.main``), a few in their own
 processes; every breach of the contract is collected, so that one run reports
-all of them, and the test fails listing each with the input that caused it.
-The slow tier (``-m slow``) runs over ten thousand inputs.
+all of them, and the test fails listing each with the input that caused it
+(what the mutation changed in the file) and the seed that draws it again.
+The slow tier (``-m slow``) runs over ten thousand inputs, from a seed of the
+clock, or of ``CASPLAN_FUZZ_SEED`` to draw a failing run's inputs again.
 """
 from __future__ import annotations
 
 import contextlib
 import csv
+import difflib
 import io
+import os
 import re
 import subprocess
 import sys
@@ -145,8 +149,8 @@ def breaches(status, err: str, seconds: float, crash, files) -> list[str]:
 class Fuzzer:
     """Runs mutated inputs and keeps every breach, with the input that caused it."""
 
-    def __init__(self, folder: Path):
-        self.folder, self.runs, self.found = folder, 0, {}
+    def __init__(self, folder: Path, seed: int | None = None):
+        self.folder, self.runs, self.found, self.seed = folder, 0, {}, seed
         self.statuses: Counter[tuple[str, object]] = Counter()
 
     def attempt(self, data, command: str, subprocess_run: bool = False) -> None:
@@ -156,7 +160,8 @@ class Fuzzer:
         target = data.draw(st.sampled_from(targets))
         files = {"domain": domain, "problem": problem, "plan": plan}
         source = files[target]
-        mutant = data.draw(mutated(source.read_text(encoding="utf-8", errors="replace")))
+        text = source.read_text(encoding="utf-8", errors="replace")
+        mutant = data.draw(mutated(text))
         path = self.folder / f"{self.runs}-{target}{source.suffix}"
         path.write_bytes(mutant)
         files[target] = path
@@ -178,13 +183,26 @@ class Fuzzer:
                 kept = self.folder / f"breach-{len(self.found)}{source.suffix}"
                 kept.write_bytes(mutant)
                 self.found[key] = (f"{command} ({case}, {target} mutated, kept as {kept}): "
-                                   f"{breach}\n{crash or err[-500:]}")
+                                   f"{breach}\n{crash or err[-500:]}\nthe input, as it differs "
+                                   f"from {source}:\n{changes(text, mutant)}")
         path.unlink()
 
     def report(self) -> str:
         statuses = ", ".join(f"{c} {s}: {n}" for (c, s), n in sorted(self.statuses.items(), key=str))
-        return (f"{len(self.found)} breaches in {self.runs} runs ({statuses})\n"
+        again = ("the same inputs come again on every run (derandomised)" if self.seed is None else
+                 f"seed {self.seed}: CASPLAN_FUZZ_SEED={self.seed} draws these inputs again")
+        return (f"{len(self.found)} breaches in {self.runs} runs ({statuses}); {again}\n"
                 + "\n".join(self.found.values()))
+
+
+def changes(text: str, mutant: bytes, most: int = 40, width: int = 300) -> str:
+    """What the mutation changed, as a diff of a few short lines."""
+    lines = difflib.unified_diff(text.splitlines(), mutant.decode("utf-8", "replace").splitlines(),
+                                 "original", "mutated", n=1, lineterm="")
+    shown = [line if len(line) <= width else f"{line[:width]}... ({len(line)} characters)"
+             for line in lines]
+    return "\n".join(shown[:most] + ([f"... ({len(shown) - most} more lines)"]
+                                     if len(shown) > most else []))
 
 
 def _in_process_of_its_own(args: list[str]):
@@ -198,7 +216,7 @@ def _in_process_of_its_own(args: list[str]):
 def fuzz(folder: Path, counts: dict[str, int], seed: int | None = None) -> Fuzzer:
     """Run ``counts[command]`` mutated inputs of each command ("check",
     "validate", "plan", and "process" for plans in their own processes)."""
-    fuzzer = Fuzzer(folder)
+    fuzzer = Fuzzer(folder, seed)
     for command, count in counts.items():
         @settings(max_examples=count, deadline=None, database=None, derandomize=seed is None,
                   suppress_health_check=list(HealthCheck))
@@ -218,8 +236,32 @@ def test_mutated_files_keep_the_contract(tmp_path):
 
 @pytest.mark.slow
 def test_ten_thousand_mutated_files_keep_the_contract(tmp_path):
+    seed = int(os.environ.get("CASPLAN_FUZZ_SEED") or time.time())
     fuzzer = fuzz(tmp_path, {"check": 5000, "validate": 4600, "plan": 400, "process": 20},
-                  seed=int(time.time()))
+                  seed=seed)
     print(fuzzer.report())
     assert not fuzzer.found, fuzzer.report()
     assert fuzzer.runs >= 10_000
+
+
+def test_a_breach_is_reported_with_the_seed_and_the_input_that_draw_it_again(tmp_path,
+                                                                             monkeypatch):
+    """The fuzzer's own report (the runs of casplan replaced by a record of
+    their inputs, one of them a crash): the seed draws the same inputs again."""
+    def drawn(seed: int, folder: Path) -> tuple[list[bytes], str]:
+        inputs = []
+
+        def recorded(*args):
+            inputs.append(b"".join(Path(a).read_bytes() for a in args[1:]))
+            return None, "", 0.0, "Traceback ...\nOverflowError: as once" if len(inputs) == 2 else None
+        monkeypatch.setattr(sys.modules[__name__], "run", recorded)
+        folder.mkdir()
+        return inputs, fuzz(folder, {"validate": 5}, seed=seed).report()
+
+    first, report = drawn(7, tmp_path / "first")
+    again, _ = drawn(7, tmp_path / "again")
+    other, _ = drawn(8, tmp_path / "other")
+    assert first == again and first != other
+    assert "seed 7: CASPLAN_FUZZ_SEED=7 draws these inputs again" in report
+    assert "crash: OverflowError: as once" in report
+    assert "the input, as it differs from " in report and "+++ mutated" in report
