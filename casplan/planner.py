@@ -217,8 +217,13 @@ def _optimise(search: _Search, on_plan: Callable[[Result], None] | None) -> Resu
                     break           # no plan better by a step: the next horizon
                 unreached, cut = target, step
                 continue
-            found.metric = metric_value(goal, found.report)
             found.objective = goal.describe()
+            if goal.metric.expr != TOTAL_TIME and not math.isfinite(found.report.metric):
+                found.metric = found.report.metric
+                return search.finish(found, f"not optimised: its metric is {found.metric} in "
+                                            "floating point (as VAL computes it), where no better "
+                                            "plan can be told apart")
+            found.metric = metric_value(goal, found.report)
             if on_plan:
                 on_plan(found)
             best = found

@@ -8,6 +8,8 @@ rational (``"1/3"``), which may have no finite decimal.
 """
 from __future__ import annotations
 
+import math
+
 from fractions import Fraction
 from pathlib import Path
 
@@ -55,6 +57,8 @@ def plan_result(result, task, text: str | None, files: dict[str, str], semantics
                     "exact": str(Fraction(result.plan.makespan()))}
     if task.metric is not None:
         value = None if text is None or result.metric is None else float(result.metric)
+        if value is not None and not math.isfinite(value):
+            value = str(value)          # JSON has no inf or nan
         metric = {"direction": task.metric.direction, "expression": str(task.metric.expr),
                   "value": value}
     return {

@@ -65,6 +65,16 @@ def test_json_with_a_plan_follows_the_schema(tmp_path):
     assert casplan_run("validate", *TANK, plan).stdout.startswith("Plan valid")
 
 
+def test_json_of_a_metric_that_overflows_follows_the_schema(tmp_path):
+    problem = tmp_path / "problem.pddl"
+    problem.write_text(TANK[1].read_text().replace("(:metric minimize (total-time))",
+                                                   "(:metric minimize (* 1e308 (total-time)))"))
+    done = casplan_run("plan", TANK[0], problem, "--json", "--threads", "1")
+    data = json.loads(done.stdout)
+    jsonschema.validate(data, schema())
+    assert data["status"] == "plan" and data["metric"]["value"] == "inf"    # JSON has no inf
+
+
 def test_json_without_a_plan_follows_the_schema():
     done = casplan_run("plan", *TANK, "--steps", "2", "--json")
     assert done.returncode == 1

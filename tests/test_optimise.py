@@ -60,6 +60,17 @@ def test_without_a_metric_total_time_is_minimised(tmp_path):
     assert result.metric == Fraction("7.01") and result.objective == "minimize (total-time)"
 
 
+def test_a_metric_beyond_doubles_ends_the_optimisation_with_the_plan(tmp_path):
+    """Its value in the validator's floating point is inf: no better plan can be
+    told apart (an exact rational of inf once raised OverflowError)."""
+    problem = tmp_path / "least-fuel.pddl"
+    problem.write_text((DATA / "least-fuel.pddl").read_text()
+                       .replace("(:metric minimize (fuel-used))", "(:metric minimize (* 1e308 (fuel-used)))"))
+    _, result, _ = optimised(problem, max_steps=6)
+    assert result.status == "plan" and result.metric == float("inf")
+    assert result.optimality.startswith("not optimised: its metric is inf in floating point")
+
+
 def test_the_fixed_mode_horizon_is_optimised_too():
     _, result, found = optimised(DATA / "quickest.pddl", steps=4)
     assert result.metric == Fraction("7.01") and result.optimality == "optimal within 4 steps"

@@ -49,7 +49,7 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
     if order is None:
         return None
     shooting = _Shooting(constraints, order, margin)
-    x0 = [float(start.get(v, 0)) for v in shooting.free]
+    x0 = [as_float(start.get(v, 0)) for v in shooting.free]   # inf beyond doubles
     r0 = shooting.residuals(x0)
     if r0 is None:
         return None
