@@ -140,7 +140,7 @@ def never_true(cond: Condition, undefined: frozenset[Fluent] | set[Fluent]) -> b
 def _never(cond: Condition, undefined, truth: bool) -> bool:
     """Whether ``cond`` can never evaluate to ``truth``."""
     if isinstance(cond, Compare):
-        return not undefined.isdisjoint(fluents_of(cond.left) | fluents_of(cond.right))
+        return not undefined.isdisjoint(_compared(cond))
     if isinstance(cond, Not):
         return _never(cond.arg, undefined, not truth)
     if isinstance(cond, (And, Or)):
@@ -160,6 +160,8 @@ def undefined_fluents(task: Task) -> frozenset[Fluent]:
     never take place (it reads a fluent without a value)."""
     undefined = {f for f in task.fluents if f not in task.init_values
                  and f not in task.static_values} - {TOTAL_TIME}
+    if not undefined:
+        return frozenset()
     assigning = [h for h in _happenings(task) if any(a.op == "assign" for a in h.effects)]
     changed = True
     while changed:
@@ -172,24 +174,24 @@ def undefined_fluents(task: Task) -> frozenset[Fluent]:
     return frozenset(undefined)
 
 
-def _readers(task: Task) -> Iterator[tuple[str, str | None, str, set[Fluent]]]:
-    """Every place that reads fluents: what it is, its schema, its text and the
-    fluents it reads."""
+def _readers(task: Task) -> Iterator[tuple[str, str | None, object, set[Fluent]]]:
+    """Every place that reads fluents: what it is, its schema, what reads (a
+    comparison, an assignment, a rate, ...) and the fluents it reads."""
     for label, schema, cond in located_conditions(task):
         for c in comparisons_of(cond):
-            yield label, schema, str(c), fluents_of(c.left) | fluents_of(c.right)
+            yield label, schema, c, _compared(c)
     for h in _happenings(task):
         for a in h.effects:
-            yield f"effect of {h.label}", h.schema, str(a), _assignment_reads(a)
+            yield f"effect of {h.label}", h.schema, a, _assignment_reads(a)
     for d in task.durative_actions:
         for c in d.duration:
-            yield f"duration of ({d.name})", d.schema, str(c), fluents_of(c.value)
+            yield f"duration of ({d.name})", d.schema, c, fluents_of(c.value)
     for p, kind in [*((p, "process ") for p in task.processes),
                     *((d, "") for d in task.durative_actions)]:
         for r in p.rates:
-            yield f"rate of {kind}({p.name})", p.schema, str(r), fluents_of(r.rate) | {r.fluent}
+            yield f"rate of {kind}({p.name})", p.schema, r, fluents_of(r.rate) | {r.fluent}
     if task.metric is not None:
-        yield "metric", None, str(task.metric), fluents_of(task.metric.expr)
+        yield "metric", None, task.metric, fluents_of(task.metric.expr)
 
 
 MAX_UNDEFINED_WARNINGS = 5
@@ -202,21 +204,21 @@ def undefined_warnings(task: Task) -> list[tuple[str, str]]:
     undefined = undefined_fluents(task)
     if not undefined:
         return []
-    readers: dict[Fluent, list[tuple[str, str | None, str]]] = {}
-    for label, schema, text, reads in _readers(task):
-        for f in sorted(undefined & reads, key=str):
-            readers.setdefault(f, []).append((label, schema, text))
+    readers: dict[Fluent, list[tuple[str, str | None, object]]] = {}
+    for label, schema, reader, reads in _readers(task):
+        for f in undefined & reads:
+            readers.setdefault(f, []).append((label, schema, reader))
     assigned = {a.fluent for h in _happenings(task) for a in h.effects if a.op == "assign"}
     read = sorted(readers, key=str)
     named = read if len(read) <= MAX_UNDEFINED_WARNINGS + 1 else read[:MAX_UNDEFINED_WARNINGS]
     out = []
     for f in named:
-        (label, schema, text), *rest = readers[f]
+        (label, schema, reader), *rest = readers[f]
         why = ("no effect that assigns it can take place" if f in assigned
                else "no effect assigns it")
         more = f" (and {len(rest)} more {'reads' if len(rest) > 1 else 'read'})" if rest else ""
         out.append((f"{f} never has a value (the problem does not initialise it, and {why}), "
-                    f"but the {label} reads it{more}: {_shorten(text)}",
+                    f"but the {label} reads it{more}: {_shorten(str(reader))}",
                     task.positions.get(schema, task.problem_file)))
     rest = read[len(named):]
     if rest:
@@ -270,7 +272,11 @@ def blocked_goal(task: Task) -> str | None:
 
 
 def _condition_fluents(cond: Condition) -> set[Fluent]:
-    return set().union(*(fluents_of(c.left) | fluents_of(c.right) for c in comparisons_of(cond)))
+    return set().union(*map(_compared, comparisons_of(cond)))
+
+
+def _compared(c: Compare) -> set[Fluent]:
+    return fluents_of(c.left) | fluents_of(c.right)
 
 
 @record
