@@ -269,20 +269,32 @@ def test_a_cubic_condition_over_a_horizon_beyond_doubles_gets_a_verdict(tmp_path
     assert "Plan invalid" in out
 
 
-@pytest.mark.parametrize("power, limit", [("(^ (v) 999)", "1"), ("(^ (v) (up_limit))", "1e300")])
+@pytest.mark.parametrize("power, acceleration", [("(^ (v) 999)", "0"), ("(^ (v) (a))", "1e300")])
 def test_a_power_of_a_changing_fluent_too_high_for_a_polynomial_gets_a_verdict(
-        tmp_path, power, limit):
+        tmp_path, power, acceleration):
     """A polynomial in time of degree 999 overflowed the stack of the root
-    finder (RecursionError); one of degree 1e300 (the exponent a static fluent,
-    which no parse-time limit sees) was being multiplied out for ever."""
+    finder (RecursionError); one of degree 1e300 (the exponent a fluent the
+    plan changes, which no limit on the files sees) was multiplied out for ever."""
     car = BENCHMARKS / "car-linear"
     domain = edited(tmp_path, car / "domain.pddl", "(>= (v) 100)", f"(>= {power} 100)")
-    problem = edited(tmp_path, car / "p01.pddl", "(= (up_limit) 1)", f"(= (up_limit) {limit})")
+    problem = edited(tmp_path, car / "p01.pddl", "(= a 0)", f"(= a {acceleration})")
     plan = tmp_path / "plan.txt"
-    plan.write_text("0: (accelerate)\n1: (decelerate)\n")
+    plan.write_text("0: (decelerate)\n1: (decelerate)\n" if acceleration != "0" else
+                    "0: (accelerate)\n1: (decelerate)\n")
     done = casplan("validate", domain, problem, plan)
     assert done.returncode == 1 and "Traceback" not in done.stderr, done.stderr
-    assert "goal-not-satisfied" in done.stdout
+    assert "Plan invalid" in done.stdout
+
+
+def test_an_exponent_too_large_from_the_values_of_the_problem_is_an_error(tmp_path):
+    """(^ (v) (up_limit)) with up_limit = 1e300: as (^ (v) 1e300) in a file,
+    refused (the planner's polynomials multiplied it out for ever)."""
+    car = BENCHMARKS / "car-linear"
+    domain = edited(tmp_path, car / "domain.pddl", "(>= (v) 100)", "(>= (^ (v) (up_limit)) 100)")
+    problem = edited(tmp_path, car / "p01.pddl", "(= (up_limit) 1)", "(= (up_limit) 1e300)")
+    refused(("plan", domain, problem), "'(^ (v) (up_limit))' has the exponent 1e+300 with the "
+            "values of the problem: casplan takes exponents from -1000 to 1000",
+            location=f"{problem}: error:")
 
 
 @pytest.mark.slow

@@ -7,6 +7,7 @@ fluents are folded into the conditions and expressions, which are simplified.
 """
 from __future__ import annotations
 
+from fractions import Fraction
 from itertools import product
 from typing import Iterable, Iterator
 
@@ -15,10 +16,10 @@ from ..limits import checkpoint
 from ..pddl import ast
 from ..pddl.types import Types
 from . import model
-from ..expr import (FALSE, TRUE, And, Atom, Compare, Condition, DurationConstraint, Equal,
-                   Fluent, Not, Num, Or, Quantified, compare_values, conjuncts, fluents_of,
-                   in_range, make_and, make_or, numbers_of, out_of_range, rough, simplify,
-                   substitute)
+from ..expr import (FALSE, MAX_EXPONENT, TRUE, And, Atom, Compare, Condition,
+                   DurationConstraint, Equal, Fluent, Not, Num, Op, Or, Quantified, compare_values,
+                   conjuncts, fluents_of, format_number, in_range, make_and, make_or, numbers_of,
+                   out_of_range, rough, simplify, substitute)
 
 Binding = dict[str, str]
 
@@ -80,6 +81,11 @@ class Grounder:
             if not in_range(n):
                 raise CasplanError(f"'{e}' is {rough(n)} with the values of the problem: "
                                    f"{out_of_range(n)}", self.problem.file)
+        for n in _exponents(folded):
+            if abs(n) > MAX_EXPONENT:       # as in a file: (^ x (n)) with n = 1e300 never expands
+                raise CasplanError(f"'{e}' has the exponent {format_number(float(n))} with the "
+                                   f"values of the problem: casplan takes exponents from "
+                                   f"-{MAX_EXPONENT} to {MAX_EXPONENT}", self.problem.file)
         return folded
 
     def condition(self, c: Condition, binding: Binding) -> Condition:
@@ -295,6 +301,15 @@ class Grounder:
 
     def _init_atoms(self) -> set[Atom]:
         return {a for a in self.problem.init_true if a.name in self.fluent_predicates}
+
+
+def _exponents(expr) -> Iterator[Fraction]:
+    """The constant exponents of the powers in ``expr``."""
+    if isinstance(expr, Op):
+        if expr.op == "^" and isinstance(expr.args[1], Num):
+            yield expr.args[1].value
+        for a in expr.args:
+            yield from _exponents(a)
 
 
 def _top_literals(c: Condition) -> Iterator[Condition]:
