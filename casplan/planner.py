@@ -28,7 +28,7 @@ from typing import Callable
 
 from .encode.facts import VARIANTS, Encoding, Options, encode
 from .encode.objective import MINIMISE_TOTAL_TIME, Objective, objective
-from .errors import UnsupportedError
+from .errors import CasplanError, UnsupportedError
 from .plan import Plan
 from .record import field, record
 from .refine.answer import Decoded, decode, timed_plan
@@ -488,19 +488,26 @@ def printable(task: Task, plan: Plan, tolerance: float, semantics: Semantics = V
     None)``, a text valid as it reads and without the semantics' slack; ``(text,
     report)``, one valid only within that slack, with the strict validator's
     report; ``(None, report)``, none valid (its validity hinged on exact
-    rational times), with the report of the printed plan."""
-    within_slack = None
-    for text in (format_plan(plan), plan.format(12)):
-        written = read_plan(text, task, semantics=semantics)
+    rational times, or a time printed as a double, 1.8e308 for a duration
+    a little below it, has its end beyond casplan's numbers), with the report
+    of the printed plan."""
+    texts = (format_plan(plan), plan.format(12))
+    within_slack = unreadable = None
+    for text in texts:
+        try:
+            written = read_plan(text, task, semantics=semantics)
+        except CasplanError as refused:
+            if text is texts[0]:
+                unreadable = Report(False, "unreadable", refused.message)
+            continue
         if (_steps(written) == _steps(plan) and written.end == plan.end) or \
                 validate(task, written, tolerance, semantics).valid:
             strict = validate(task, written, tolerance, semantics, strict=True)
             if strict.valid:
                 return text, None
             within_slack = within_slack or (text, strict)
-    return within_slack or (None, validate(task, read_plan(format_plan(plan), task,
-                                                           semantics=semantics),
-                                           tolerance, semantics))
+    return within_slack or (None, unreadable or validate(
+        task, read_plan(texts[0], task, semantics=semantics), tolerance, semantics))
 
 
 def _steps(plan: Plan) -> list[tuple]:

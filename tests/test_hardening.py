@@ -222,6 +222,18 @@ def test_huge_values_in_range_reach_the_numerical_method_without_a_crash(tmp_pat
     assert status == 1 and "Traceback" not in err
 
 
+def test_interval_bounds_of_a_rational_beyond_doubles_hold_every_real_past_them(tmp_path):
+    """generator-nonlinear with ptime = 1e300 (the fuzz test's mutation): the
+    non-linear theory's interval bounds took float() of a coefficient near
+    1e600 (OverflowError: integer division result too large for a float)."""
+    folder = BENCHMARKS / "generator-nonlinear"
+    problem = edited(tmp_path, folder / "p01.pddl", "(= (ptime tank1) 0)", "(= (ptime tank1) 1e300)")
+    status, _, err = run("plan", "--time-limit", 20, "--max-steps", 4, folder / "domain.pddl",
+                         problem)
+    assert status == 1 and "Traceback" not in err
+    assert err.strip().splitlines()[-1] == "casplan: no plan with at most 4 steps"
+
+
 def test_a_validation_that_reads_a_value_nowhere_given_names_the_problem(tmp_path):
     tank = BENCHMARKS / "tank-typed"
     problem = edited(tmp_path, tank / "p01.pddl", "(= (sqrtvolinit tank1) 10)", "(= (tank1) 10)")
@@ -239,8 +251,25 @@ def test_a_durative_action_ending_beyond_the_range_of_numbers_is_an_error_in_the
     plan.write_text("0: (heatwater water1)\n"
                     "1e308: (makecoffee coffee1 water1) [1.7976931348623157e308]\n")
     refused(("validate", coffee / "domain.pddl", coffee / "p01.pddl", plan),
-            "(makecoffee coffee1 water1) ends at about 2.8e308 (its time plus its duration), which "
-            "is too large: casplan takes magnitudes up to 1.8e308", location=f"{plan}:2:")
+            "(makecoffee coffee1 water1) ends beyond the largest number casplan takes, about "
+            "1.8e308 (a double's): its time plus its duration is about 2.8e308",
+            location=f"{plan}:2:")
+
+
+def test_a_plan_whose_printed_end_leaves_the_doubles_is_not_printed(tmp_path):
+    """generator-linear with durations of 1.7976931348623157e308 (the fuzz
+    test's mutation): printed as a double, the duration rounds up to the
+    largest one, and a start after 0 ends beyond it; the planner once crashed
+    (OverflowError), then took its own text for bad input."""
+    domain = edited(tmp_path, DOMAIN, "(= ?duration  1000)", "(= ?duration  1.7976931348623157e308)")
+    domain.write_text(domain.read_text().replace("(= ?duration  10)",
+                                                 "(= ?duration  1.7976931348623157e308)"))
+    status, _, err = run("plan", "--time-limit", 20, "--max-steps", 4, domain,
+                         GENERATOR / "p01.pddl")
+    assert status == 1 and "Traceback" not in err, err
+    assert err.strip().splitlines()[-1].startswith(
+        "casplan: no plan with at most 4 steps stays valid once its times are printed in decimal")
+    assert "(generate gen) ends beyond the largest number casplan takes" in err
 
 
 def test_a_negative_number_to_a_fractional_power_is_nan_as_in_val(tmp_path):

@@ -276,7 +276,10 @@ def _constant(c: Fraction) -> Interval:
     if c.denominator == 1 and abs(c.numerator) < 2 ** 53:
         f = float(c.numerator)
         return f, f
-    f = float(c)
+    try:
+        f = float(c)
+    except OverflowError:           # beyond the doubles: past the largest one
+        f = INF if c > 0 else -INF
     return math.nextafter(f, -INF), math.nextafter(f, INF)
 
 

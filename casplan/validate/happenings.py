@@ -13,7 +13,7 @@ from fractions import Fraction
 from ..errors import CasplanError
 from ..plan import Plan, PlanStep
 from ..record import record
-from ..expr import TRUE, Condition, in_range, out_of_range, rough
+from ..expr import TRUE, Condition, in_range, rough
 from ..task.model import DurativeAction, Effect, Task
 
 
@@ -89,8 +89,8 @@ def end_beyond_range(step: PlanStep) -> str | None:
     end = step.time + (step.duration or 0)
     if in_range(end):
         return None
-    return (f"({step.name}) ends at {rough(end)} (its time plus its duration), which is "
-            f"{out_of_range(end)}")
+    return (f"({step.name}) ends beyond the largest number casplan takes, about 1.8e308 "
+            f"(a double's): its time plus its duration is {rough(end)}")
 
 
 def happenings(task: Task, plan: Plan, tolerance: float) -> list[Happening]:
