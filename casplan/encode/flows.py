@@ -36,7 +36,8 @@ from math import lcm
 
 from ..errors import UnsupportedError
 from ..record import field, record, replace
-from ..task.dynamics import ExprPoly, antiderivative, closed_form, integral, total_rates
+from ..task.dynamics import (ExprPoly, affine_antiderivative, antiderivative, closed_form, integral,
+                             total_rates)
 from ..expr import Expr, Fluent, Num, Op, degree, fluents_of, linear_form, simplify, uses_duration
 from ..task.model import Rate
 from .names import rational
@@ -74,12 +75,15 @@ class Context:
     @cached_property
     def integral(self) -> Expr | None:
         """The contribution in the elapsed time t in closed form with sin, cos
-        or exp (casplan.task.dynamics.antiderivative) where it is no
-        polynomial, else None."""
+        or exp (casplan.task.dynamics.antiderivative), or along flows whose
+        rates are affine in their own fluents (affine_antiderivative), where
+        it is no polynomial, else None."""
         if self.poly is not None:
             return None
         flows = closed_form(self.rates)
-        return None if flows is None else antiderivative(self.rate, flows)
+        if flows is None:
+            return affine_antiderivative(self.rate, self.rates)
+        return antiderivative(self.rate, flows)
 
     @property
     def discretised(self) -> bool:

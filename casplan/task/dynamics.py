@@ -6,7 +6,10 @@ the ODE system x' = sum of the active rates. When that system is triangular
 and every rate is a polynomial, each fluent is a polynomial in the time t since
 the step began, whose coefficients are expressions in the fluents' values at
 the start of the step: x(t) = x(0) + integral of its rate. That polynomial is
-exact, so an encoding built on it has no discretisation error.
+exact, so an encoding built on it has no discretisation error. Two more
+cases have exact integrals with functions that only the numerical method
+evaluates: sin, cos and exp of arguments linear in t (``antiderivative``), and
+rates affine in their own fluent, x' = c0 + c1*x (``affine_antiderivative``).
 """
 from __future__ import annotations
 
@@ -247,3 +250,72 @@ def _scalar(series: Series) -> Expr | None:
 def _scale_series(series: Series, k: Expr) -> Series:
     poly, waves = series
     return _scale(poly, k), tuple((simplify(Op("*", (k, c))), f, a, b) for c, f, a, b in waves)
+
+
+# --------------------------------------------------------------------------
+# flows whose rate is affine in their own fluent
+
+def affine_rates(rates: Mapping[Fluent, Expr]) -> dict[Fluent, tuple[Expr, Expr]] | None:
+    """``(c0, c1)`` of every changing fluent x whose total rate is c0 + c1*x,
+    c0 and c1 reading no changing fluent (a room that warms towards its
+    supply air at a rate set by its air flow), or None when some rate is not
+    of that form (two fluents that drive each other, a rate in x^2)."""
+    out = {}
+    for f, rate in rates.items():
+        form = _linear(rate, set(rates))
+        if form is None or form[1].keys() - {f}:
+            return None
+        out[f] = form[0], form[1].get(f, ZERO)
+    return out
+
+
+def affine_antiderivative(rate: Expr, rates: Mapping[Fluent, Expr]) -> Expr | None:
+    """The integral from 0 to ``TIME`` of ``rate`` when every changing fluent
+    follows x' = c0 + c1*x (``affine_rates``) and ``rate`` is k0 + sum k*x
+    over them with k0, k constant in the step, exact; None otherwise. With
+    d = c0 + c1*x(0), x(t) = x(0) + d t exprel(c1 t) and the integral of x
+    is x(0) t + d t^2 exprel2(c1 t), so a coefficient c1 of 0 (a fan that is
+    off) needs no case of its own. A rate that is x's whole rate (its only
+    source) contributes x(t) - x(0) = d t exprel(c1 t): the same value
+    (exprel(z) = 1 + z exprel2(z)) without the difference of terms that
+    cancel as c1 t grows, which interval bounds could not see through."""
+    affine = affine_rates(rates)
+    form = _linear(rate, set(rates))
+    if affine is None or form is None:
+        return None
+    k0, ks = form
+    if len(ks) == 1 and (k0, *ks.values()) == affine[next(iter(ks))]:
+        f = next(iter(ks))
+        return simplify(Op("*", (_drift(f, *affine[f]), TIME, _shape("exprel", affine[f][1]))))
+    terms = [Op("*", (k0, TIME))]
+    for f, k in ks.items():
+        drift = _drift(f, *affine[f])
+        shape = _shape("exprel2", affine[f][1])
+        terms.append(Op("*", (k, Op("+", (Op("*", (f, TIME)), Op("*", (drift, TIME, TIME, shape)))))))
+    return simplify(Op("+", tuple(terms)))
+
+
+def _drift(f: Fluent, c0: Expr, c1: Expr) -> Expr:
+    """The rate of ``f`` at the start of the step: c0 + c1 * f."""
+    return Op("+", (c0, Op("*", (c1, f))))
+
+
+def _shape(function: str, c1: Expr) -> Expr:
+    """exprel or exprel2 of c1 * TIME."""
+    return Op(function, (Op("*", (c1, TIME)),))
+
+
+def _linear(expr: Expr, changing: set[Fluent]) -> tuple[Expr, dict[Fluent, Expr]] | None:
+    """``expr`` as k0 + sum k*x over the fluents x in ``changing`` that it reads,
+    k0 and k reading none of them; None if it is not of that form."""
+    coefficients = {}
+    for f in sorted(fluents_of(expr) & changing, key=str):
+        p = _as_poly(expr, {f: (ZERO, Num(Fraction(1)))})
+        if p is None or len(p) > 2 or (len(p) == 2 and fluents_of(p[1]) & changing):
+            return None
+        if len(p) == 2:
+            coefficients[f] = p[1]
+    k0 = _as_poly(expr, {f: () for f in changing})
+    if k0 is None or len(k0) > 1:
+        return None
+    return (k0[0] if k0 else ZERO), coefficients
