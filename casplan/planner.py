@@ -298,6 +298,8 @@ class _Search:
         left (None); a rejected candidate refines the encoding and the horizon is
         solved again. A plan valid as printed only within VAL's slack is kept,
         and returned, with a note, if no plan with room is found at the horizon."""
+        if self.deadline.passed():      # a horizon begun after the deadline is not one tried
+            return self.out_of_time(steps)
         ground = self.solver.extend(steps - 1, deadline=self.deadline.end)
         self.within_slack = None
         for _ in range(MAX_EXPANSIONS + 1):

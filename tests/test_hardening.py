@@ -401,12 +401,22 @@ def two_thousand_tanks(tmp_path_factory) -> Path:
 
 
 def test_the_time_limit_covers_reading_and_grounding(two_thousand_tanks):
-    """The limit ends the run before its first horizon is solved (no progress
-    line): reading and grounding two thousand tanks take longer than 0.5 s."""
+    """The limit ends the run before its first horizon is solved (no horizon
+    ends with or without a plan): reading, encoding and grounding two
+    thousand tanks take longer than 0.5 s."""
     run_ = _casplan("plan", "--time-limit", 0.5, DOMAIN, two_thousand_tanks)
     _, err = run_.communicate(timeout=60)
     assert run_.returncode == 1 and "casplan: time limit reached" in err, err
-    assert "Traceback" not in err and " steps: " not in err, err
+    assert "Traceback" not in err and ": no plan" not in err and ": plan" not in err, err
+
+
+def test_stats_of_two_thousand_tanks_stay_readable(two_thousand_tanks):
+    """--stats names the first contributions of a kind and counts the rest."""
+    done = subprocess.run([sys.executable, "-m", "casplan", "plan", "--stats", "--max-steps", "1",
+                           DOMAIN, two_thousand_tanks], capture_output=True, text=True, timeout=120)
+    line = next(x for x in done.stderr.splitlines() if x.startswith("casplan: contributions:"))
+    assert line.startswith("casplan: contributions: constant (2001): ") and \
+        line.endswith("; and 1991 more") and len(line) < 1000, line
 
 
 def test_the_memory_limit_ends_a_run_cleanly(two_thousand_tanks):

@@ -242,12 +242,19 @@ def _write(path: str, text: str):
     return None
 
 
+def _first(items: list[str], shown: int = 10) -> str:
+    """The first ``shown`` of ``items`` and how many more: a task with
+    thousands of objects still gets a line that can be read."""
+    more = f"; and {len(items) - shown} more" if len(items) > shown else ""
+    return "; ".join(items[:shown]) + more
+
+
 def _flow_report(result) -> list[str]:
     """What the encoding left out, which contributions are exact and which
     approximate, what refined the encoding, and what the non-linear theory learned."""
     lines = [f"encoding: {result.left_out} statements of base.lp left out, as no fact of "
              "this task can make them apply"]
-    lines += [f"contributions: {kind} ({len(items)}): {'; '.join(items)}"
+    lines += [f"contributions: {kind} ({len(items)}): {_first(items)}"
               for kind, items in result.parts.items()]
     r = result.refinements
     lines.append(f"refinements: {r.get('checkpoint', 0)} expansions at checkpoints, "
