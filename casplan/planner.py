@@ -28,13 +28,14 @@ from typing import Callable
 
 from .encode.facts import VARIANTS, Encoding, Options, encode
 from .encode.objective import MINIMISE_TOTAL_TIME, Objective, objective
-from .errors import UnsupportedError
+from .errors import CasplanError, UnsupportedError
 from .plan import Plan
 from .record import field, record
 from .refine.answer import Decoded, decode, timed_plan
 from .refine.expansion import KINDS, Refinement, Refiner
 from .semantics import SEMANTICS, VAL, Semantics, semantics as semantics_named
 from .solve.lpx import IncrementalSolver
+from .task.analysis import blocked_goal
 from .task.model import TOTAL_TIME, Task
 from .validate import read_plan, refused_initial_event, validate
 from .validate.report import Report
@@ -216,8 +217,13 @@ def _optimise(search: _Search, on_plan: Callable[[Result], None] | None) -> Resu
                     break           # no plan better by a step: the next horizon
                 unreached, cut = target, step
                 continue
-            found.metric = metric_value(goal, found.report)
             found.objective = goal.describe()
+            if goal.metric.expr != TOTAL_TIME and not math.isfinite(found.report.metric):
+                found.metric = found.report.metric
+                return search.finish(found, f"not optimised: its metric is {found.metric} in "
+                                            "floating point (as VAL computes it), where no better "
+                                            "plan can be told apart")
+            found.metric = metric_value(goal, found.report)
             if on_plan:
                 on_plan(found)
             best = found
@@ -292,6 +298,8 @@ class _Search:
         left (None); a rejected candidate refines the encoding and the horizon is
         solved again. A plan valid as printed only within VAL's slack is kept,
         and returned, with a note, if no plan with room is found at the horizon."""
+        if self.deadline.passed():      # a horizon begun after the deadline is not one tried
+            return self.out_of_time(steps)
         ground = self.solver.extend(steps - 1, deadline=self.deadline.end)
         self.within_slack = None
         for _ in range(MAX_EXPANSIONS + 1):
@@ -394,7 +402,9 @@ class _Search:
             self.solver.refine(step.text, step.parts)
 
     def no_plan(self, last: int) -> Result:
-        """The answer when no horizon up to ``last`` has a plan, and why if known."""
+        """The answer when no horizon up to ``last`` has a plan, and why if known:
+        a reason no plan can exist at all, or one that plans ending by waiting
+        would not have."""
         message = f"no plan with at most {last} steps"
         if self.unprintable is not None:
             message += (" stays valid once its times are printed in decimal: "
@@ -402,7 +412,10 @@ class _Search:
                         "to spare")
         elif self.abandoned or self.unproven:
             message = f"no plan found with at most {last} steps ({self.not_ruled_out()})"
-        if self.ends_by_waiting():
+        blocked = blocked_goal(self.task)
+        if blocked is not None:
+            message += f"; no plan exists at all: {blocked}"
+        elif self.ends_by_waiting():
             message += (f"; with {last} steps the goal is reached only by waiting after the last "
                         "happening, and a PDDL+ plan ends at its last happening (as in VAL; "
                         "--semantics exact lets it end by waiting)")
@@ -477,19 +490,26 @@ def printable(task: Task, plan: Plan, tolerance: float, semantics: Semantics = V
     None)``, a text valid as it reads and without the semantics' slack; ``(text,
     report)``, one valid only within that slack, with the strict validator's
     report; ``(None, report)``, none valid (its validity hinged on exact
-    rational times), with the report of the printed plan."""
-    within_slack = None
-    for text in (format_plan(plan), plan.format(12)):
-        written = read_plan(text, task, semantics=semantics)
+    rational times, or a time printed as a double, 1.8e308 for a duration
+    a little below it, has its end beyond casplan's numbers), with the report
+    of the printed plan."""
+    texts = (format_plan(plan), plan.format(12))
+    within_slack = unreadable = None
+    for text in texts:
+        try:
+            written = read_plan(text, task, semantics=semantics)
+        except CasplanError as refused:
+            if text is texts[0]:
+                unreadable = Report(False, "unreadable", refused.message)
+            continue
         if (_steps(written) == _steps(plan) and written.end == plan.end) or \
                 validate(task, written, tolerance, semantics).valid:
             strict = validate(task, written, tolerance, semantics, strict=True)
             if strict.valid:
                 return text, None
             within_slack = within_slack or (text, strict)
-    return within_slack or (None, validate(task, read_plan(format_plan(plan), task,
-                                                           semantics=semantics),
-                                           tolerance, semantics))
+    return within_slack or (None, unreadable or validate(
+        task, read_plan(texts[0], task, semantics=semantics), tolerance, semantics))
 
 
 def _steps(plan: Plan) -> list[tuple]:

@@ -22,6 +22,7 @@ from casplan.encode.facts import encode
 from casplan.task import load_task
 from casplan.expr import Num, Op, simplify
 from tests.corpus import BENCHMARKS, VALIDATION
+from tests.helpers import casplan
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
 from many_tanks import problem as many_tanks  # noqa: E402
@@ -221,6 +222,18 @@ def test_huge_values_in_range_reach_the_numerical_method_without_a_crash(tmp_pat
     assert status == 1 and "Traceback" not in err
 
 
+def test_interval_bounds_of_a_rational_beyond_doubles_hold_every_real_past_them(tmp_path):
+    """generator-nonlinear with ptime = 1e300 (the fuzz test's mutation): the
+    non-linear theory's interval bounds took float() of a coefficient near
+    1e600 (OverflowError: integer division result too large for a float)."""
+    folder = BENCHMARKS / "generator-nonlinear"
+    problem = edited(tmp_path, folder / "p01.pddl", "(= (ptime tank1) 0)", "(= (ptime tank1) 1e300)")
+    status, _, err = run("plan", "--time-limit", 20, "--max-steps", 4, folder / "domain.pddl",
+                         problem)
+    assert status == 1 and "Traceback" not in err
+    assert err.strip().splitlines()[-1] == "casplan: no plan with at most 4 steps"
+
+
 def test_a_validation_that_reads_a_value_nowhere_given_names_the_problem(tmp_path):
     tank = BENCHMARKS / "tank-typed"
     problem = edited(tmp_path, tank / "p01.pddl", "(= (sqrtvolinit tank1) 10)", "(= (tank1) 10)")
@@ -228,6 +241,89 @@ def test_a_validation_that_reads_a_value_nowhere_given_names_the_problem(tmp_pat
     err = refused(("validate", tank / "domain.pddl", problem, plan),
                   location=f"{problem}: error: the fluent (sqrtvolinit tank1) is read at time 0")
     assert "but has no value" in err
+
+
+def test_a_durative_action_ending_beyond_the_range_of_numbers_is_an_error_in_the_plan(tmp_path):
+    """Its end, 1e308 + 1.8e308, once met float() in the validator
+    (OverflowError: integer division result too large for a float)."""
+    coffee = BENCHMARKS / "coffee"
+    plan = tmp_path / "plan.txt"
+    plan.write_text("0: (heatwater water1)\n"
+                    "1e308: (makecoffee coffee1 water1) [1.7976931348623157e308]\n")
+    refused(("validate", coffee / "domain.pddl", coffee / "p01.pddl", plan),
+            "(makecoffee coffee1 water1) ends beyond the largest number casplan takes, about "
+            "1.8e308 (a double's): its time plus its duration is about 2.8e308",
+            location=f"{plan}:2:")
+
+
+def test_a_plan_whose_printed_end_leaves_the_doubles_is_not_printed(tmp_path):
+    """generator-linear with durations of 1.7976931348623157e308 (the fuzz
+    test's mutation): printed as a double, the duration rounds up to the
+    largest one, and a start after 0 ends beyond it; the planner once crashed
+    (OverflowError), then took its own text for bad input."""
+    domain = edited(tmp_path, DOMAIN, "(= ?duration  1000)", "(= ?duration  1.7976931348623157e308)")
+    domain.write_text(domain.read_text().replace("(= ?duration  10)",
+                                                 "(= ?duration  1.7976931348623157e308)"))
+    status, _, err = run("plan", "--time-limit", 20, "--max-steps", 4, domain,
+                         GENERATOR / "p01.pddl")
+    assert status == 1 and "Traceback" not in err, err
+    assert err.strip().splitlines()[-1].startswith(
+        "casplan: no plan with at most 4 steps stays valid once its times are printed in decimal")
+    assert "(generate gen) ends beyond the largest number casplan takes" in err
+
+
+def test_a_negative_number_to_a_fractional_power_is_nan_as_in_val(tmp_path):
+    """Python's ** gave a complex number, which no comparison takes (TypeError);
+    C's pow, VAL's, gives nan, and a comparison with nan is false."""
+    car = BENCHMARKS / "car-nonlinear"
+    domain = edited(tmp_path, car / "domain.pddl", "(>= (v) (* -1 (max_speed)))",
+                    "(>= (^ (- (v) 1) 0.5) -1)")
+    plan = tmp_path / "plan.txt"
+    plan.write_text("0: (start_car)\n")
+    status, out, err = run("validate", domain, car / "p01.pddl", plan)
+    assert status == 1 and "Traceback" not in err
+    assert ("invariant: the invariant (>= (^ (- (v) 1) 0.5) -1) (where (v) = 0) of speed_limit "
+            "is false at time 0") in out
+
+
+def test_a_cubic_condition_over_a_horizon_beyond_doubles_gets_a_verdict(tmp_path):
+    """The validator's root finder scaled its zero test by hi ** degree, which
+    overflows for a cubic over 1e200 s (OverflowError: Numerical result out of range)."""
+    car = BENCHMARKS / "car-linear"
+    domain = edited(tmp_path, car / "domain.pddl", "(>= (v) 100)", "(>= (* (d) (v)) 1e300)")
+    plan = tmp_path / "plan.txt"
+    plan.write_text("0: (accelerate)\n1e200: (decelerate)\n")
+    status, out, err = run("validate", domain, car / "p01.pddl", plan)
+    assert status == 1 and "Traceback" not in err, err
+    assert "Plan invalid" in out
+
+
+@pytest.mark.parametrize("power, acceleration", [("(^ (v) 999)", "0"), ("(^ (v) (a))", "1e300")])
+def test_a_power_of_a_changing_fluent_too_high_for_a_polynomial_gets_a_verdict(
+        tmp_path, power, acceleration):
+    """A polynomial in time of degree 999 overflowed the stack of the root
+    finder (RecursionError); one of degree 1e300 (the exponent a fluent the
+    plan changes, which no limit on the files sees) was multiplied out for ever."""
+    car = BENCHMARKS / "car-linear"
+    domain = edited(tmp_path, car / "domain.pddl", "(>= (v) 100)", f"(>= {power} 100)")
+    problem = edited(tmp_path, car / "p01.pddl", "(= a 0)", f"(= a {acceleration})")
+    plan = tmp_path / "plan.txt"
+    plan.write_text("0: (decelerate)\n1: (decelerate)\n" if acceleration != "0" else
+                    "0: (accelerate)\n1: (decelerate)\n")
+    done = casplan("validate", domain, problem, plan)
+    assert done.returncode == 1 and "Traceback" not in done.stderr, done.stderr
+    assert "Plan invalid" in done.stdout
+
+
+def test_an_exponent_too_large_from_the_values_of_the_problem_is_an_error(tmp_path):
+    """(^ (v) (up_limit)) with up_limit = 1e300: as (^ (v) 1e300) in a file,
+    refused (the planner's polynomials multiplied it out for ever)."""
+    car = BENCHMARKS / "car-linear"
+    domain = edited(tmp_path, car / "domain.pddl", "(>= (v) 100)", "(>= (^ (v) (up_limit)) 100)")
+    problem = edited(tmp_path, car / "p01.pddl", "(= (up_limit) 1)", "(= (up_limit) 1e300)")
+    refused(("plan", domain, problem), "'(^ (v) (up_limit))' has the exponent 1e+300 with the "
+            "values of the problem: casplan takes exponents from -1000 to 1000",
+            location=f"{problem}: error:")
 
 
 @pytest.mark.slow
@@ -305,12 +401,22 @@ def two_thousand_tanks(tmp_path_factory) -> Path:
 
 
 def test_the_time_limit_covers_reading_and_grounding(two_thousand_tanks):
-    """The limit ends the run before its first horizon is solved (no progress
-    line): reading and grounding two thousand tanks take longer than 0.5 s."""
+    """The limit ends the run before its first horizon is solved (no horizon
+    ends with or without a plan): reading, encoding and grounding two
+    thousand tanks take longer than 0.5 s."""
     run_ = _casplan("plan", "--time-limit", 0.5, DOMAIN, two_thousand_tanks)
     _, err = run_.communicate(timeout=60)
     assert run_.returncode == 1 and "casplan: time limit reached" in err, err
-    assert "Traceback" not in err and " steps: " not in err, err
+    assert "Traceback" not in err and ": no plan" not in err and ": plan" not in err, err
+
+
+def test_stats_of_two_thousand_tanks_stay_readable(two_thousand_tanks):
+    """--stats names the first contributions of a kind and counts the rest."""
+    done = subprocess.run([sys.executable, "-m", "casplan", "plan", "--stats", "--max-steps", "1",
+                           DOMAIN, two_thousand_tanks], capture_output=True, text=True, timeout=120)
+    line = next(x for x in done.stderr.splitlines() if x.startswith("casplan: contributions:"))
+    assert line.startswith("casplan: contributions: constant (2001): ") and \
+        line.endswith("; and 1991 more") and len(line) < 1000, line
 
 
 def test_the_memory_limit_ends_a_run_cleanly(two_thousand_tanks):

@@ -13,7 +13,7 @@ import time
 
 from ..errors import CasplanError
 from ..expr import format_number
-from . import check_output, positive_int, positive_number
+from . import check_output, cores, positive_int, positive_number
 
 HELP = "find a validated plan for DOMAIN and PROBLEM"
 # seconds of one search before the next ones use --threads: a second thread
@@ -77,15 +77,6 @@ def configure(parser) -> None:
                              f"{cores()}; 1 for the same plan every run)")
     parser.add_argument("--stats", action="store_true", help="sizes and times of every stage on stderr")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
-
-
-def cores() -> int:
-    """The cores this process may run on (its CPU affinity, which a container or
-    ``taskset`` may limit below the machine's count)."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:          # no affinity on this platform
-        return os.cpu_count() or 1
 
 
 def run(args) -> int:
@@ -251,12 +242,19 @@ def _write(path: str, text: str):
     return None
 
 
+def _first(items: list[str], shown: int = 10) -> str:
+    """The first ``shown`` of ``items`` and how many more: a task with
+    thousands of objects still gets a line that can be read."""
+    more = f"; and {len(items) - shown} more" if len(items) > shown else ""
+    return "; ".join(items[:shown]) + more
+
+
 def _flow_report(result) -> list[str]:
     """What the encoding left out, which contributions are exact and which
     approximate, what refined the encoding, and what the non-linear theory learned."""
     lines = [f"encoding: {result.left_out} statements of base.lp left out, as no fact of "
              "this task can make them apply"]
-    lines += [f"contributions: {kind} ({len(items)}): {'; '.join(items)}"
+    lines += [f"contributions: {kind} ({len(items)}): {_first(items)}"
               for kind, items in result.parts.items()]
     r = result.refinements
     lines.append(f"refinements: {r.get('checkpoint', 0)} expansions at checkpoints, "
