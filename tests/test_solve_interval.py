@@ -1,7 +1,9 @@
 """solve/interval.py: refutations of residual systems by interval bounds, which
 must never refute a system that has a solution, and agree with the numerical
 method (solve/numeric.py) on the real checks of a benchmark run."""
+import decimal
 import math
+from decimal import Decimal
 from fractions import Fraction
 
 import pytest
@@ -158,3 +160,120 @@ def test_a_call_is_bounded_around_its_value(op, x0, width, c, op2):
     value = c * Fraction(getattr(math, op)(float(x0)))
     system.add(P.add(P.scale(P.call(op, "u"), c), P.constant(-value)), op2, 8)
     assert interval.refute(system.reduce().constraints) is None
+
+
+def _exprel_k(k: int, c: Fraction, t: Fraction) -> Fraction:
+    """t^k exprel_k(c t) = (e^{ct} - 1)/c or (e^{ct} - 1 - ct)/c^2 to 40 digits."""
+    with decimal.localcontext() as context:
+        context.prec = 40
+        ct = Decimal(c.numerator) * Decimal(t.numerator) / (Decimal(c.denominator) * Decimal(t.denominator))
+        d = Decimal(c.numerator) / Decimal(c.denominator)
+        value = (ct.exp() - 1) / d if k == 1 else (ct.exp() - 1 - ct) / (d * d)
+        return Fraction(value)
+
+
+def _integral_system(op: str, c: Fraction, low: Fraction, high: Fraction, terms, check: str, value):
+    """t in [low, high], w = c t, and ``sum(a * s^i * t^n * op(w)) check value``
+    over ``terms`` (a, i, n), with s = 2 exactly (a free variable)."""
+    t, w, s = P.variable("t"), P.variable("w"), P.variable("s")
+    system = System()
+    system.add(P.add(t, P.constant(-low)), GE, 1)
+    system.add(P.add(t, P.constant(-high)), LE, 2)
+    system.add(P.add(s, P.constant(-2)), EQ, 4)
+    system.add(P.add(w, t, -c), EQ, 8, "w")
+    p = P.constant(-value)
+    for a, i, n in terms:
+        p = P.add(p, P.mul(P.mul(P.power(s, i), P.power(t, n)), P.call(op, "w")), a)
+    system.add(p, check, 16)
+    return system.reduce().constraints
+
+
+nonzero = st.fractions(min_value=-3, max_value=3, max_denominator=8).filter(bool)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.sampled_from(["exprel", "exprel2"]), nonzero, st.fractions(-4, 12, max_denominator=16),
+       st.fractions(0, 3, max_denominator=8), st.fractions(0, 1), st.integers(0, 1),
+       st.lists(st.tuples(coefficient, st.integers(0, 1), st.integers(0, 1)), min_size=1, max_size=3),
+       st.sampled_from([EQ, GE, LE]))
+def test_an_integral_shape_is_bounded_around_its_true_value(op, c, low, width, at, extra, terms, check):
+    """t^k exprel_k(c t) (k = 1 for exprel, 2 for exprel2; times more powers of
+    t and a factor s) is bounded as one function of t on [low, low + width]:
+    the bounds hold its true value (to 40 digits) at any t there, so
+    ``p check p(t0)`` is never refuted."""
+    k = 1 if op == "exprel" else 2
+    high = low + width
+    t0 = low + at * width
+    terms = [(a, i, k + n) for a, i, n in terms]
+    value = sum(a * 2 ** i * t0 ** (n - k) * _exprel_k(k, c, t0) for a, i, n in terms)
+    assert interval.refute(_integral_system(op, c, low, high, terms, check, value)) is None
+
+
+def test_an_integral_shape_is_bounded_as_one_function_of_t():
+    """t exprel(-t) = 1 - e^-t stays below 1 on [0, 10] (apart, t and
+    exprel(-t) would reach 10); t^2 exprel2(-t/2) = 4 (e^(-t/2) - 1 + t/2)
+    below 16.03 (apart: 50); the reach just inside is not refuted."""
+    assert interval.refute(_integral_system("exprel", Fraction(-1), Fraction(0), Fraction(10),
+                                            [(1, 0, 1)], GE, Fraction(101, 100))) == 1 | 2 | 8 | 16
+    assert interval.refute(_integral_system("exprel", Fraction(-1), Fraction(0), Fraction(10),
+                                            [(1, 0, 1)], GE, Fraction(9999, 10000))) is None
+    assert interval.refute(_integral_system("exprel2", Fraction(-1, 2), Fraction(0), Fraction(10),
+                                            [(1, 0, 2)], GE, Fraction(1604, 100))) == 1 | 2 | 8 | 16
+    assert interval.refute(_integral_system("exprel2", Fraction(-1, 2), Fraction(0), Fraction(10),
+                                            [(1, 0, 2)], GE, Fraction(1602, 100))) is None
+
+
+# A check that the numerical method failed on in hvac p01 at 4 steps (the
+# constraints its refutation names; names shortened): the temperature falls
+# towards the supply air's in steps 2 and 3 (v2, v3 are the changes, dt2 and
+# dt3 the steps' lengths), and cannot rise by 3.
+HVAC_CHECK = [
+    ("tend(0)", GE, None),
+    ("tend(1) - tend(0) - 1/100", GE, None),
+    ("tend(2) - tend(1) - 1/100", GE, None),
+    ("999/100 - tend(2)", GE, None),
+    ("-3 + v0 + v1 + v2 + v3", GE, None),
+    ("dt0 - tend(0)", EQ, "dt0"),
+    ("w0", EQ, "w0"),
+    ("v0", EQ, "v0"),
+    ("dt1 - tend(1) + tend(0)", EQ, "dt1"),
+    ("w1", EQ, "w1"),
+    ("v1", EQ, "v1"),
+    ("dt2 - tend(2) + tend(1)", EQ, "dt2"),
+    ("w2 + dt2", EQ, "w2"),
+    ("v2 + 3*E2*dt2 + E2*v0*dt2 + E2*v1*dt2", EQ, "v2"),
+    ("dt3 - 10 + tend(2)", EQ, "dt3"),
+    ("w3 + 2*dt3", EQ, "w3"),
+    ("v3 + 8*E3*dt3 + 2*E3*v0*dt3 + 2*E3*v1*dt3 + 2*E3*v2*dt3", EQ, "v3"),
+]
+
+
+def _parsed(text: str):
+    """A polynomial from ``HVAC_CHECK``'s text (En is call(exprel,wn))."""
+    p: dict = {}
+    for term in text.replace(" - ", " + -").split(" + "):
+        coefficient, factors = Fraction(1), P.constant(1)
+        for factor in term.split("*"):
+            if factor[-1].isdigit() and not factor.startswith(("tend", "dt", "v", "w", "E")) \
+                    or factor.startswith("-") and factor[1:2].isdigit():
+                coefficient *= Fraction(factor)
+                continue
+            if factor.startswith("-"):
+                coefficient, factor = -coefficient, factor[1:]
+            name = f"call(exprel,w{factor[1]})" if factor.startswith("E") else factor
+            factors = P.mul(factors, P.variable(name))
+        p = P.add(p, factors, coefficient)
+    return p
+
+
+def test_a_failed_hvac_check_is_refuted():
+    """The check above, which the numerical method could not solve and the
+    bounds of t and exprel(-t) apart could not refute, is refuted, by all of
+    its constraints but the first two steps' lengths and arguments, which
+    no change reads (v0 = v1 = 0)."""
+    system = System()
+    for i, (text, op, defines) in enumerate(HVAC_CHECK):
+        system.add(_parsed(text), op, 1 << i, defines)
+    unread = {"dt0", "w0", "dt1", "w1"}
+    named = sum(1 << i for i, (_, _, defines) in enumerate(HVAC_CHECK) if defines not in unread)
+    assert interval.refute(system.reduce().constraints) == named

@@ -49,7 +49,7 @@ def refute(constraints) -> int | None:
             why[defines] = reasons
     defined = {x for x, _ in order}
     checks = [(p, op, reasons) for p, op, reasons, defines in constraints if defines is None]
-    bounds = _Bounds(_end_times(constraints, defined))
+    bounds = _Bounds(_end_times(constraints, defined), _integrals(order))
     free = [c for c in checks if P.degree(c[0]) <= 1 and not P.variables(c[0]) & defined]
     linear = [(bounds.in_durations(p), op, reasons) for p, op, reasons in free]
     found = bounds.linear(linear)
@@ -96,8 +96,9 @@ class _Bounds:
     ``dt(0) + ... + dt(j)``, and a term linear in them is bounded through
     the durations (``poly``)."""
 
-    def __init__(self, ends: list[str]) -> None:
+    def __init__(self, ends: list[str], integrals: dict[str, tuple[str, Fraction, int]]) -> None:
         self.values: dict[str, Interval] = {}
+        self.integrals = integrals
         self.reasons: dict[str, int] = {}
         self.ends = {x: j for j, x in enumerate(ends)}
         self.names = ends
@@ -153,16 +154,23 @@ class _Bounds:
         rest), and each rest's linear form in the end times is bounded
         through the durations: (tend(1) - tend(0)) * x is dt(1) * x."""
         lo = hi = 0.0
-        ends, values = self.ends, self.values
+        ends, values, integrals = self.ends, self.values, self.integrals
         linear: dict[tuple, dict[int, Fraction]] = {}
         for mono, c in p.items():
-            end = None
+            end = integral = None
             for item in mono:
                 if item[0] == skip:
                     break
                 if item[0] in ends:
                     end = item if end is None else ()
+                elif item[0] in integrals and item[1] == 1:
+                    integral = item[0]
             else:
+                term = self._integral(mono, integral) if integral else None
+                if term is not None:
+                    term = _mul(_constant(c), term)
+                    lo, hi = _down(lo + term[0]), _up(hi + term[1])
+                    continue
                 if end and end[1] == 1:
                     rest = tuple(item for item in mono if item is not end)
                     weights = linear.setdefault(rest, {})
@@ -184,6 +192,21 @@ class _Bounds:
                 form = _mul(form, _power(values.get(x, EVERYTHING), n))
             lo, hi = _down(lo + form[0]), _up(hi + form[1])
         return lo, hi
+
+    def _integral(self, mono: tuple, call: str) -> Interval | None:
+        """The bounds of a term ``t^n * exprel(c t) * rest`` (or exprel2 with
+        n >= 2) with t^k exprel(c t) bounded as one function of t (k = 1, 2;
+        ``_integral_bounds``); None where t's power is below k."""
+        t, c, k = self.integrals[call]
+        powers = dict(mono)
+        if powers.get(t, 0) < k:
+            return None
+        out = _integral_bounds(k, c, self.get(t))
+        for x, n in mono:
+            n -= k if x == t else 0
+            if x != call and n:
+                out = _mul(out, _power(self.values.get(x, EVERYTHING), n))
+        return out
 
     def _form(self, weights: dict[int, Fraction]) -> Interval:
         """The bounds of the sum of ``weights[j]`` times end time j: each
@@ -248,6 +271,64 @@ def _end_times(constraints, defined: set[str]) -> list[str]:
     found = {x for p, *_ in constraints for x in P.variables(p)
              if x.startswith("tend(") and x[5:-1].isdigit() and x not in defined}
     return sorted(found, key=lambda x: int(x[5:-1]))
+
+
+def _integrals(order: list[tuple[str, RationalPoly]]) -> dict[str, tuple[str, Fraction, int]]:
+    """The calls of exprel and exprel2 of an argument defined as ``c * t`` (c a
+    number other than 0), by the call's variable: (t, c, k) with k = 1 for
+    exprel and 2 for exprel2, the power of t that the closed forms of
+    casplan/task/dynamics.py multiply it by."""
+    definitions = dict(order)
+    out = {}
+    for x, _ in order:
+        called = P.called(x)
+        if called is None or called[0] not in ("exprel", "exprel2"):
+            continue
+        w = called[1]
+        p = definitions.get(w, {})
+        a = p.get(((w, 1),))
+        rest = [(mono, b) for mono, b in p.items() if mono != ((w, 1),)]
+        if a is None or len(rest) != 1 or len(rest[0][0]) != 1 or rest[0][0][0][1] != 1:
+            continue
+        (mono, b), = rest
+        out[x] = mono[0][0], -b / a, 1 if called[0] == "exprel" else 2
+    return out
+
+
+def _integral_bounds(k: int, c: Fraction, t: Interval) -> Interval:
+    """Bounds of g(t) = t^k exprel_k(c t) on the interval ``t``, as one
+    function of t (bounding t and exprel(c t) apart loses their dependency:
+    t exprel(-t) reaches 1 on [0, 10], their bounds' product 10).
+    g(t) = t exprel(c t) = (e^{ct} - 1)/c is increasing on the reals (its
+    derivative is e^{ct}); g(t) = t^2 exprel2(c t) = (e^{ct} - 1 - ct)/c^2 has
+    the first as its derivative, so it falls to 0 at t = 0 and rises after.
+    Either is bounded by its values at the ends, each from an interval
+    around c t and the increasing exprel's bounds on it (``_point``)."""
+    lo, hi = t
+    if k == 1:
+        return _point(k, c, lo)[0], _point(k, c, hi)[1]
+    low, high = _point(k, c, lo), _point(k, c, hi)
+    if lo >= 0:
+        return low[0], high[1]
+    if hi <= 0:
+        return high[0], low[1]
+    return 0.0, max(low[1], high[1])
+
+
+def _point(k: int, c: Fraction, t: float) -> Interval:
+    """Bounds of t^k exprel_k(c t) at one t, or their limit where t is
+    infinite: (e^{ct} - 1)/c tends to -1/c where ct tends to -infinity and
+    beyond any bound where it tends to infinity, as t^2 exprel2(c t) does
+    at both ends."""
+    if math.isinf(t):
+        if k == 2:
+            return INF, INF
+        if (c > 0) == (t > 0):
+            return t, t
+        return _constant(-1 / c)
+    z = _mul(_constant(c), (t, t))
+    f = _increasing(INTERNAL["exprel" if k == 1 else "exprel2"], *z)
+    return _mul(_power((t, t), k), f)
 
 
 def _definition(x: str, p: RationalPoly, bounds: _Bounds) -> tuple[Interval | None, int]:
