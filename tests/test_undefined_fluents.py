@@ -2,6 +2,7 @@
 a task is loaded, `casplan check`'s line, and the planner's "no plan" saying
 why where the reason is certain."""
 import json
+import os
 
 import pytest
 
@@ -79,7 +80,10 @@ def test_many_undefined_fluents_take_a_few_lines():
 
 def test_a_fluent_whose_only_assignments_cannot_happen_never_has_a_value():
     folder = BENCHMARKS / "automatic-transmission-at1"
-    result = casplan("check", folder / "domain.pddl", folder / "p02.pddl", "--json")
+    # under this hash seed, taking its long rates apart as affine ones took
+    # minutes (casplan/task/dynamics.py, _linear tests the degree first)
+    result = casplan("check", folder / "domain.pddl", folder / "p02.pddl", "--json",
+                     env={**os.environ, "PYTHONHASHSEED": "1"})
     assert result.returncode == 0
     assert json.loads(result.stdout)["undefined"] == [
         "(lb_factork)", "(lb_speedratio)", "(lb_torqueratio)", "(ub_factork)", "(ub_speedratio)",

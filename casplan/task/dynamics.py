@@ -16,7 +16,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Iterable, Mapping
 
-from ..expr import ZERO, DurationVar, Expr, Fluent, Num, Op, fluents_of, simplify
+from ..expr import ZERO, DurationVar, Expr, Fluent, Num, Op, degree, fluents_of, simplify
 from .model import Rate
 
 # A polynomial in the elapsed time t: the coefficients of t**0, t**1, ...,
@@ -260,9 +260,12 @@ def affine_rates(rates: Mapping[Fluent, Expr]) -> dict[Fluent, tuple[Expr, Expr]
     c0 and c1 reading no changing fluent (a room that warms towards its
     supply air at a rate set by its air flow), or None when some rate is not
     of that form (two fluents that drive each other, a rate in x^2)."""
+    changing = set(rates)
+    if any(fluents_of(rate) & changing - {f} for f, rate in rates.items()):
+        return None     # the cheap test first: long rates are slow to take apart
     out = {}
     for f, rate in rates.items():
-        form = _linear(rate, set(rates))
+        form = _linear(rate, changing)
         if form is None or form[1].keys() - {f}:
             return None
         out[f] = form[0], form[1].get(f, ZERO)
@@ -307,7 +310,13 @@ def _shape(function: str, c1: Expr) -> Expr:
 
 def _linear(expr: Expr, changing: set[Fluent]) -> tuple[Expr, dict[Fluent, Expr]] | None:
     """``expr`` as k0 + sum k*x over the fluents x in ``changing`` that it reads,
-    k0 and k reading none of them; None if it is not of that form."""
+    k0 and k reading none of them; None if it is not of that form. The
+    degree comes first: expanding a high power of a long expression into
+    coefficients only to find it is not linear (or not a polynomial) can
+    take minutes."""
+    order = degree(expr, changing.__contains__)
+    if order is None or order > 1:
+        return None
     coefficients = {}
     for f in sorted(fluents_of(expr) & changing, key=str):
         p = _as_poly(expr, {f: (ZERO, Num(Fraction(1)))})
