@@ -26,6 +26,8 @@ import sys
 import time
 from pathlib import Path
 
+from casplan.commands import cores
+
 import tight_generator
 
 SHARED = Path(__file__).resolve().parents[2] / "shared"
@@ -128,8 +130,9 @@ def _readme(rows: list[dict], smtplan: list, args, started: str, load: list[floa
     smt = {n: (f"{t:.2f}" if s == "solved" else s) for n, s, t in smtplan}
     lines = ["# Growth on tight generator instances (issue 15, item 4)", "",
              f"Made by `nice .venv/bin/python bench/tight_growth.py --sizes {args.sizes} --seed {args.seed} "
-             f"--time-limit {args.time_limit:g}` on {started}, one run at a time, on the shared 2-core "
-             f"machine under load (load average {load[0]:.1f} at the start, {load[1]:.1f} at the end): "
+             f"--time-limit {args.time_limit:g}` on {started}, one run at a time, on a {cores()}-core machine "
+             f"(load average {load[0]:.1f} at the start, {load[1]:.1f} at the end), with "
+             f"`--threads {cores()}` (`casplan bench --jobs 1` gives each run every core): "
              "wall times of whole `casplan plan` processes, start-up included. Each plan was validated by "
              "`casplan bench`'s separate validation step (verdict). `growth.tsv` holds the table, "
              "`growth.png` the plot, `bench/` the bench's own report, CSV and logs.", "",
