@@ -128,11 +128,12 @@ def _plot(rows: list[dict], smtplan: list, limit: float, path: Path) -> None:
 
 def _readme(rows: list[dict], smtplan: list, args, started: str, load: list[float], path: Path) -> None:
     smt = {n: (f"{t:.2f}" if s == "solved" else s) for n, s, t in smtplan}
+    threads = cores()       # casplan bench --jobs 1 gives its one run every core
     lines = ["# Growth on tight generator instances (issue 15, item 4)", "",
              f"Made by `nice .venv/bin/python bench/tight_growth.py --sizes {args.sizes} --seed {args.seed} "
-             f"--time-limit {args.time_limit:g}` on {started}, one run at a time, on a {cores()}-core machine "
+             f"--time-limit {args.time_limit:g}` on {started}, one run at a time, on a {threads}-core machine "
              f"(load average {load[0]:.1f} at the start, {load[1]:.1f} at the end), with "
-             f"`--threads {cores()}` (`casplan bench --jobs 1` gives each run every core): "
+             f"`--threads {threads}` (`casplan bench --jobs 1` gives each run every core): "
              "wall times of whole `casplan plan` processes, start-up included. Each plan was validated by "
              "`casplan bench`'s separate validation step (verdict). `growth.tsv` holds the table, "
              "`growth.png` the plot, `bench/` the bench's own report, CSV and logs.", "",

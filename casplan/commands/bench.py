@@ -34,9 +34,9 @@ def configure(parser) -> None:
                         help="the horizon in fixed mode; the largest horizon in cumulative mode")
     parser.add_argument("--time-limit", type=float, default=60.0, metavar="S",
                         help="wall seconds per run, for the planner and the validator (default 60)")
-    parser.add_argument("--jobs", type=int, default=cores(), metavar="N",
-                        help="runs at a time (default: the cores this process may use, here "
-                             f"{cores()})")
+    available = cores()
+    parser.add_argument("--jobs", type=int, default=available, metavar="N",
+                        help=f"runs at a time (default: the cores this process may use, here {available})")
     parser.add_argument("--out", default="bench/out", metavar="DIR",
                         help="where runs.csv, report.md and the plots go (default bench/out)")
     parser.add_argument("--logs", metavar="DIR",

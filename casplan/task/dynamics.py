@@ -265,8 +265,8 @@ def affine_rates(rates: Mapping[Fluent, Expr]) -> dict[Fluent, tuple[Expr, Expr]
         return None     # the cheap test first: long rates are slow to take apart
     out = {}
     for f, rate in rates.items():
-        form = _linear(rate, changing)
-        if form is None or form[1].keys() - {f}:
+        form = _linear(rate, changing)     # reads no other changing fluent: tested above
+        if form is None:
             return None
         out[f] = form[0], form[1].get(f, ZERO)
     return out
