@@ -159,15 +159,31 @@ def test_folders_without_a_plan_under_val_semantics(folder):
 @pytest.mark.shared
 def test_no_plan_is_not_claimed_where_the_theory_skipped_assignments():
     """hvac's temperature follows temp' = air_flow (temp_sa - temp): a closed
-    form with exprel, which bounds refute up to horizon 2 but on which the
-    numerical method fails at horizon 3 and proves nothing; the answer must
-    not say that 3 steps have no plan."""
+    form with exprel, which bounds refute up to horizon 3 but on which the
+    numerical method fails at horizon 4 and proves nothing; the answer must
+    not say that 4 steps have no plan."""
     folder = BENCHMARKS / "hvac"
+    done = casplan("plan", folder / "domain.pddl", folder / "p01.pddl", "--semantics", "exact",
+                   "--max-steps", "4")
+    assert done.returncode == 1
+    assert "casplan: no plan found with at most 4 steps (on the horizon of 4 steps " in done.stderr
+    assert "so a plan there is not ruled out" in done.stderr
+
+
+@pytest.mark.shared
+@pytest.mark.parametrize("folder", ["hvac", "hvac-patty"])
+def test_bounds_prove_that_three_steps_cannot_warm_the_room(folder):
+    """p01's room starts at 15 and must be at 18 or more at time 10, while the
+    supply air starts at 10 and rises by one degree per action: in continuous
+    time the room moves towards the supply air and never passes it, so a plan
+    needs 10 happenings or more. With a change's terms bounded together (the
+    lag's shape times the distance to the supply air), bounds refute every
+    assignment of 3 steps, and the answer says so without reservation."""
+    folder = BENCHMARKS / folder
     done = casplan("plan", folder / "domain.pddl", folder / "p01.pddl", "--semantics", "exact",
                    "--max-steps", "3")
     assert done.returncode == 1
-    assert "casplan: no plan found with at most 3 steps (on the horizon of 3 steps " in done.stderr
-    assert "so a plan there is not ruled out" in done.stderr
+    assert done.stderr.rstrip().endswith("casplan: no plan with at most 3 steps"), done.stderr
 
 
 @pytest.mark.slow

@@ -223,11 +223,11 @@ def test_an_integral_shape_is_bounded_as_one_function_of_t():
                                             [(1, 0, 2)], GE, Fraction(1602, 100))) is None
 
 
-# A check that the numerical method failed on in hvac p01 at 4 steps (the
-# constraints its refutation names; names shortened): the temperature falls
-# towards the supply air's in steps 2 and 3 (v2, v3 are the changes, dt2 and
-# dt3 the steps' lengths), and cannot rise by 3.
-HVAC_CHECK = [
+# Checks that the numerical method failed on in hvac p01 (the constraints
+# their refutations name; names shortened): the temperature falls towards the
+# supply air's in the last steps (v1, v2, v3 are the changes, dt1, dt2, dt3
+# the steps' lengths, En is call(exprel,wn)), and cannot rise by 3.
+HVAC_4_STEPS = [
     ("tend(0)", GE, None),
     ("tend(1) - tend(0) - 1/100", GE, None),
     ("tend(2) - tend(1) - 1/100", GE, None),
@@ -246,10 +246,28 @@ HVAC_CHECK = [
     ("w3 + 2*dt3", EQ, "w3"),
     ("v3 + 8*E3*dt3 + 2*E3*v0*dt3 + 2*E3*v1*dt3 + 2*E3*v2*dt3", EQ, "v3"),
 ]
+# at 3 steps, v2 reads v1: term by term, its bounds allow a rise (v1 may be
+# below -3, E2*dt2*v1 above 0); as the lag's shape E2*dt2 (in [0, 1/2]) times
+# the distance 6 + 2*v0 + 2*v1 (in [-2, 6]... of one sign with v1 >= -4) not
+HVAC_3_STEPS = [
+    ("tend(0)", GE, None),
+    ("tend(1) - tend(0) - 1/100", GE, None),
+    ("999/100 - tend(1)", GE, None),
+    ("-3 + v0 + v1 + v2", GE, None),
+    ("dt0 - tend(0)", EQ, "dt0"),
+    ("w0", EQ, "w0"),
+    ("v0", EQ, "v0"),
+    ("dt1 - tend(1) + tend(0)", EQ, "dt1"),
+    ("w1 + dt1", EQ, "w1"),
+    ("v1 + 4*E1*dt1 + E1*v0*dt1", EQ, "v1"),
+    ("dt2 - 10 + tend(1)", EQ, "dt2"),
+    ("w2 + 2*dt2", EQ, "w2"),
+    ("v2 + 6*E2*dt2 + 2*E2*v0*dt2 + 2*E2*v1*dt2", EQ, "v2"),
+]
 
 
 def _parsed(text: str):
-    """A polynomial from ``HVAC_CHECK``'s text (En is call(exprel,wn))."""
+    """A polynomial from the text of a check above."""
     p: dict = {}
     for term in text.replace(" - ", " + -").split(" + "):
         coefficient, factors = Fraction(1), P.constant(1)
@@ -266,14 +284,15 @@ def _parsed(text: str):
     return p
 
 
-def test_a_failed_hvac_check_is_refuted():
-    """The check above, which the numerical method could not solve and the
-    bounds of t and exprel(-t) apart could not refute, is refuted, by all of
-    its constraints but the first two steps' lengths and arguments, which
-    no change reads (v0 = v1 = 0)."""
+@pytest.mark.parametrize("check, unread", [(HVAC_4_STEPS, {"dt0", "w0", "dt1", "w1"}),
+                                           (HVAC_3_STEPS, {"dt0", "w0"})])
+def test_a_failed_hvac_check_is_refuted(check, unread):
+    """The checks above, which the numerical method could not solve and the
+    bounds of their terms apart could not refute, are refuted, by all of
+    their constraints but the lengths and arguments of the first steps,
+    which no change reads (the changes there are 0)."""
     system = System()
-    for i, (text, op, defines) in enumerate(HVAC_CHECK):
+    for i, (text, op, defines) in enumerate(check):
         system.add(_parsed(text), op, 1 << i, defines)
-    unread = {"dt0", "w0", "dt1", "w1"}
-    named = sum(1 << i for i, (_, _, defines) in enumerate(HVAC_CHECK) if defines not in unread)
+    named = sum(1 << i for i, (_, _, defines) in enumerate(check) if defines not in unread)
     assert interval.refute(system.reduce().constraints) == named

@@ -156,6 +156,7 @@ class _Bounds:
         lo = hi = 0.0
         ends, values, integrals = self.ends, self.values, self.integrals
         linear: dict[tuple, dict[int, Fraction]] = {}
+        shaped: dict[str, RationalPoly] = {}      # integral -> its cofactor
         for mono, c in p.items():
             end = integral = None
             for item in mono:
@@ -166,10 +167,10 @@ class _Bounds:
                 elif item[0] in integrals and item[1] == 1:
                     integral = item[0]
             else:
-                term = self._integral(mono, integral) if integral else None
-                if term is not None:
-                    term = _mul(_constant(c), term)
-                    lo, hi = _down(lo + term[0]), _up(hi + term[1])
+                rest = self._cofactor(mono, integral) if integral else None
+                if rest is not None:
+                    cofactor = shaped.setdefault(integral, {})
+                    cofactor[rest] = cofactor[rest] + c if rest in cofactor else c
                     continue
                 if end and end[1] == 1:
                     rest = tuple(item for item in mono if item is not end)
@@ -181,6 +182,10 @@ class _Bounds:
                 for x, n in mono:
                     term = _mul(term, _power(values.get(x, EVERYTHING), n))
                 lo, hi = _down(lo + term[0]), _up(hi + term[1])
+        for integral, cofactor in shaped.items():
+            t, c, k = integrals[integral]
+            term = _mul(_integral_bounds(k, c, self.get(t)), self.poly(cofactor))
+            lo, hi = _down(lo + term[0]), _up(hi + term[1])
         for rest, weights in linear.items():
             form = self._form(weights)
             direct = 0.0, 0.0           # the end times' own bounds may be tighter
@@ -193,20 +198,21 @@ class _Bounds:
             lo, hi = _down(lo + form[0]), _up(hi + form[1])
         return lo, hi
 
-    def _integral(self, mono: tuple, call: str) -> Interval | None:
-        """The bounds of a term ``t^n * exprel(c t) * rest`` (or exprel2 with
-        n >= 2) with t^k exprel(c t) bounded as one function of t (k = 1, 2;
-        ``_integral_bounds``); None where t's power is below k."""
-        t, c, k = self.integrals[call]
+    def _cofactor(self, mono: tuple, call: str) -> tuple | None:
+        """``mono`` over t^k exprel_k(c t) (exprel, k = 1, or exprel2 with
+        n >= 2, of ``call``), which is bounded as one function of t
+        (``_integral_bounds``); None where t's power is below k. The terms
+        with one such factor are bounded as it times the sum of their
+        cofactors: a temperature's change over a step is the lag's shape
+        times the room's distance from the supply air, which holds its
+        sign, while its terms apart do not."""
+        t, _, k = self.integrals[call]
         powers = dict(mono)
         if powers.get(t, 0) < k:
             return None
-        out = _integral_bounds(k, c, self.get(t))
-        for x, n in mono:
-            n -= k if x == t else 0
-            if x != call and n:
-                out = _mul(out, _power(self.values.get(x, EVERYTHING), n))
-        return out
+        powers[t] -= k
+        del powers[call]
+        return tuple((x, powers[x]) for x, _ in mono if powers.get(x))
 
     def _form(self, weights: dict[int, Fraction]) -> Interval:
         """The bounds of the sum of ``weights[j]`` times end time j: each

@@ -29,7 +29,7 @@ from operator import mul
 from ..expr import apply_float, as_float
 from . import polynomial as P
 from .polynomial import RationalPoly
-from .system import EQ, LE
+from .system import EQ, LE, expression
 
 TOLERANCE = 1e-9
 # the generated functions write constants with repr(), which gives inf and nan
@@ -178,16 +178,11 @@ def _margins(rest: list[tuple[RationalPoly, str]], margin: float) -> list[float]
     slack and its exact form next to it (demand - supply >= -1e-4 at the end
     of a step, <= 0 at the start of the next) leave 1e-4, and aims wider than
     that pull the method off the equality between them."""
-    def key(p: RationalPoly) -> tuple[frozenset, Fraction]:
-        """The expression of ``p`` up to its constant, scaled to a leading coefficient of 1."""
-        terms = {m: c for m, c in p.items() if m}
-        lead = terms[min(terms)] if terms else Fraction(1)
-        return frozenset((m, c / lead) for m, c in terms.items()), lead
     low: dict[frozenset, float] = {}
     high: dict[frozenset, float] = {}
     keys = []
     for p, op in rest:
-        k, lead = key(p)
+        k, lead = expression(p)
         keys.append((k, lead))
         bound = as_float(-p.get(P.ONE, 0) / lead)      # p op 0 as expression op' bound
         if op == EQ or (op == LE) == (lead < 0):     # expression >= bound

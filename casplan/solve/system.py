@@ -10,7 +10,9 @@ and little else free. Each solution is substituted everywhere, its reasons
 with it, so what remains says exactly which atoms it depends on. Z3's time on
 the same problem varies tenfold with how it is stated; on the residual it is
 small and steady, and often no solver is needed at all: a comparison that
-became constant is decided here, and a residual that is linear goes to
+became constant is decided here, and so are two bounds on one expression
+that exclude each other (an event's threshold reached exactly and a later
+one's exceeded, on the same distance); a residual that is linear goes to
 clingo-lpx.
 """
 from __future__ import annotations
@@ -134,7 +136,40 @@ class System:
             elif not _holds(p.get(P.ONE, Fraction(0)), op):
                 out.conflict = reasons
                 return out
+        out.conflict = _excluding(out.constraints)
         return out
+
+
+def _excluding(constraints) -> int | None:
+    """The reasons of two constraints that bound one expression (the same
+    terms up to a factor, the constant apart) from below and from above with
+    no room between them, or None. clingo-lpx sees a polynomial contribution
+    as a free variable, so it proposes such pairs wherever they are linear in
+    the contributions; here they are decided without a solver."""
+    low: dict[frozenset, tuple[Fraction, int]] = {}
+    high: dict[frozenset, tuple[Fraction, int]] = {}
+    for p, op, reasons, defines in constraints:
+        if defines is not None:
+            continue
+        key, lead = expression(p)
+        bound = -p.get(P.ONE, Fraction(0)) / lead        # p op 0 as: expression op' bound
+        if op == EQ or (op == GE) == (lead > 0):           # expression >= bound
+            if key not in low or bound > low[key][0]:
+                low[key] = bound, reasons
+        if op == EQ or (op == LE) == (lead > 0):           # expression <= bound
+            if key not in high or bound < high[key][0]:
+                high[key] = bound, reasons
+        if key in low and key in high and low[key][0] > high[key][0]:
+            return low[key][1] | high[key][1]
+    return None
+
+
+def expression(p: RationalPoly) -> tuple[frozenset, Fraction]:
+    """The terms of ``p`` but its constant, scaled to a leading coefficient
+    of 1 (what bounds on one expression have in common), and that coefficient."""
+    terms = {m: c for m, c in p.items() if m}
+    lead = terms[min(terms)] if terms else Fraction(1)
+    return frozenset((m, c / lead) for m, c in terms.items()), lead
 
 
 def _terms(p: RationalPoly, sign: int) -> frozenset:
