@@ -296,3 +296,54 @@ def test_a_failed_hvac_check_is_refuted(check, unread):
         system.add(_parsed(text), op, 1 << i, defines)
     named = sum(1 << i for i, (_, _, defines) in enumerate(check) if defines not in unread)
     assert interval.refute(system.reduce().constraints) == named
+
+
+def _ends(lengths):
+    """Constraints tend(j) - tend(j-1) in [lo, hi] for (lo, hi) in ``lengths``
+    (tend(-1) = 0), reasons 1, 2, 4, ... in order."""
+    system, bit = System(), 1
+    for j, (lo, hi) in enumerate(lengths):
+        step = P.variable(f"tend({j})")
+        if j:
+            step = P.add(step, P.variable(f"tend({j - 1})"), Fraction(-1))
+        system.add(P.add(step, P.constant(-lo)), GE, bit)
+        system.add(P.add(step, P.constant(-hi)), LE, bit << 1)
+        bit <<= 2
+    return system, bit
+
+
+def test_a_distance_in_one_step_is_bounded_through_its_duration():
+    """0.12 (tend(2) - tend(1))^2 >= 1300, the distance of a ramp in step 2,
+    needs a step of 104 or more, and step 2 lasts at most 100: refuted by the
+    bounds of the duration (the end times' own, 0 to 300, allow it), with
+    the reasons of step 2's length and of the distance, not of steps 0 and 1."""
+    system, bit = _ends([(0, 100), (Fraction(1, 100), 100), (Fraction(1, 100), 100)])
+    step = P.add(P.variable("tend(2)"), P.variable("tend(1)"), Fraction(-1))
+    system.add(P.add(P.scale(P.mul(step, step), Fraction(12, 100)), P.constant(-1300)), GE, bit)
+    assert interval.refute(system.reduce().constraints) == 16 | 32 | bit
+    system, bit = _ends([(0, 100), (Fraction(1, 100), 100), (Fraction(1, 100), 105)])
+    system.add(P.add(P.scale(P.mul(step, step), Fraction(12, 100)), P.constant(-1300)), GE, bit)
+    assert interval.refute(system.reduce().constraints) is None
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(st.fractions(0, 5, max_denominator=4), st.fractions(0, 5, max_denominator=4),
+                          st.fractions(0, 1)), min_size=1, max_size=3),
+       st.lists(st.tuples(coefficient, st.integers(0, 2), st.integers(0, 2)), min_size=1, max_size=4),
+       st.sampled_from([EQ, GE, LE]))
+def test_products_of_end_times_are_never_refuted_where_they_hold(lengths, terms, check):
+    """A polynomial of the first and last end times, compared with its value
+    at end times whose steps lie within their bounds, is never refuted."""
+    bounds = [(lo, lo + width) for lo, width, _ in lengths]
+    times, total = [], Fraction(0)
+    for (lo, width, at) in lengths:
+        total += lo + at * width
+        times.append(total)
+    system, bit = _ends(bounds)
+    first, last = P.variable("tend(0)"), P.variable(f"tend({len(lengths) - 1})")
+    p, value = {}, Fraction(0)
+    for c, i, j in terms:
+        p = P.add(p, P.mul(P.power(first, i), P.power(last, j)), c)
+        value += c * times[0] ** i * times[-1] ** j
+    system.add(P.add(p, P.constant(-value)), check, bit)
+    assert interval.refute(system.reduce().constraints) is None

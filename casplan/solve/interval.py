@@ -84,8 +84,14 @@ def refute(constraints) -> int | None:
             found = bounds.narrow(c)
             if found is not None:
                 return found
-    conflicts = [reasons | bounds.why_all(p) for p, op, reasons in checks
-                 if not _possible(bounds.poly(p), op)]
+    conflicts = []
+    for p, op, reasons in checks:
+        if not _possible(bounds.poly(p), op):
+            conflicts.append(reasons | bounds.why_all(p))
+        elif any(n > 1 or len(mono) > 1 for mono in p for x, n in mono if x in bounds.ends):
+            q = bounds.over_durations(p)
+            if not _possible(bounds.poly(q), op):
+                conflicts.append(reasons | bounds.why_all(q))
     return min(conflicts, key=int.bit_count, default=None)
 
 
@@ -136,6 +142,15 @@ class _Bounds:
             if total:
                 out[((self.durations[j], 1),)] = total
         return out
+
+    def over_durations(self, p: RationalPoly) -> RationalPoly:
+        """``p`` with each end time written as the sum of the durations up
+        to it: a product of end times (a distance (t2 - t1)^2 / 2 covered
+        from rest in step 2) is bounded through the durations then, where
+        the end times' own bounds (0 to the horizon's end) say nothing."""
+        sums = {x: P.linear({self.durations[i]: Fraction(1) for i in range(j + 1)})
+                for x, j in self.ends.items()}
+        return P.substitute_all(p, sums)
 
     def add_end_times(self) -> None:
         """Bounds of the end times from the durations', for terms that are not
