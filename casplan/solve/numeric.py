@@ -29,7 +29,7 @@ from operator import mul
 from ..expr import apply_float, as_float
 from . import polynomial as P
 from .polynomial import RationalPoly
-from .system import EQ, LE, expression
+from .system import EQ, LE, bounded_expression
 
 TOLERANCE = 1e-9
 # the generated functions write constants with repr(), which gives inf and nan
@@ -182,13 +182,12 @@ def _margins(rest: list[tuple[RationalPoly, str]], margin: float) -> list[float]
     high: dict[frozenset, float] = {}
     keys = []
     for p, op in rest:
-        k, lead = expression(p)
+        k, lead, bound, below, above = bounded_expression(p, op)
         keys.append((k, lead))
-        bound = as_float(-p.get(P.ONE, 0) / lead)      # p op 0 as expression op' bound
-        if op == EQ or (op == LE) == (lead < 0):     # expression >= bound
-            low[k] = max(low.get(k, -math.inf), bound)
-        if op == EQ or (op == LE) == (lead > 0):     # expression <= bound
-            high[k] = min(high.get(k, math.inf), bound)
+        if below:
+            low[k] = max(low.get(k, -math.inf), as_float(bound))
+        if above:
+            high[k] = min(high.get(k, math.inf), as_float(bound))
     out = []
     for (p, op), (k, lead) in zip(rest, keys):
         room = max(0.0, high.get(k, math.inf) - low.get(k, -math.inf)) * abs(as_float(lead))

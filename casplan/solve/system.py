@@ -151,25 +151,27 @@ def _excluding(constraints) -> int | None:
     for p, op, reasons, defines in constraints:
         if defines is not None:
             continue
-        key, lead = expression(p)
-        bound = -p.get(P.ONE, Fraction(0)) / lead        # p op 0 as: expression op' bound
-        if op == EQ or (op == GE) == (lead > 0):           # expression >= bound
-            if key not in low or bound > low[key][0]:
-                low[key] = bound, reasons
-        if op == EQ or (op == LE) == (lead > 0):           # expression <= bound
-            if key not in high or bound < high[key][0]:
-                high[key] = bound, reasons
+        key, _, bound, below, above = bounded_expression(p, op)
+        if below and (key not in low or bound > low[key][0]):
+            low[key] = bound, reasons
+        if above and (key not in high or bound < high[key][0]):
+            high[key] = bound, reasons
         if key in low and key in high and low[key][0] > high[key][0]:
             return low[key][1] | high[key][1]
     return None
 
 
-def expression(p: RationalPoly) -> tuple[frozenset, Fraction]:
-    """The terms of ``p`` but its constant, scaled to a leading coefficient
-    of 1 (what bounds on one expression have in common), and that coefficient."""
+def bounded_expression(p: RationalPoly, op: str) -> tuple[frozenset, Fraction, Fraction, bool, bool]:
+    """``p op 0`` read as a bound on an expression: the terms of ``p`` but
+    its constant, scaled to a leading coefficient of 1 (what bounds on one
+    expression have in common), that coefficient, the bound, and whether it
+    bounds the expression from below and from above."""
     terms = {m: c for m, c in p.items() if m}
     lead = terms[min(terms)] if terms else Fraction(1)
-    return frozenset((m, c / lead) for m, c in terms.items()), lead
+    key = frozenset((m, c / lead) for m, c in terms.items())
+    below = op == EQ or (op == GE) == (lead > 0)
+    above = op == EQ or (op == LE) == (lead > 0)
+    return key, lead, -p.get(P.ONE, Fraction(0)) / lead, below, above
 
 
 def _terms(p: RationalPoly, sign: int) -> frozenset:
