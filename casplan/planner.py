@@ -26,7 +26,7 @@ import time
 from fractions import Fraction
 from typing import Callable
 
-from .encode.facts import VARIANTS, Encoding, Options, encode
+from .encode.facts import VARIANTS, Encoding, encode, options_for
 from .encode.objective import MINIMISE_TOTAL_TIME, Objective, objective
 from .errors import CasplanError, UnsupportedError
 from .plan import Plan
@@ -255,14 +255,10 @@ class _Search:
         self.times: dict[str, float] = {}
         started = time.perf_counter()
         self.semantics = semantics_named(options.semantics)
-        self.encoding = encode(task, Options(variant=options.variant,
-                                             separation=Fraction(str(options.tolerance)),
-                                             slack=self.semantics.slack,
-                                             end_by_waiting=self.semantics.end_by_waiting,
-                                             val_triggers=self.semantics.val_triggers,
-                                             open_intervals=self.semantics.open_intervals,
-                                             symmetry=options.symmetry,
-                                             idle_tail=options.steps is not None or options.step > 1))
+        self.encoding = encode(task, options_for(self.semantics, variant=options.variant,
+                                                 separation=Fraction(str(options.tolerance)),
+                                                 symmetry=options.symmetry,
+                                                 idle_tail=options.steps is not None or options.step > 1))
         self.times["encode"] = time.perf_counter() - started
         self.solver = _solver(self.encoding, options)
         self.statistics = self.solver.statistics if options.statistics else dict

@@ -145,3 +145,18 @@ def test_casplan_encode_prints_what_the_planner_grounds():
     assert shown == {frozenset(atoms) for atoms, _ in first_answer(full.stdout, models=0)}
     assert all(any(atom.startswith("occurs(") for atom in atoms) for atoms in shown)
     assert first_answer(casplan("encode", *TANK, "--steps", 3).stdout) == []     # too few steps
+
+
+@pytest.mark.shared
+def test_casplan_encode_prints_the_program_of_either_semantics():
+    """generator-linear-enhsp p01 reaches its goal only by waiting after the
+    last action: the 3-step program for the exact reading has an answer, the
+    one for VAL's reading (the default) none."""
+    folder = BENCHMARKS / "generator-linear-enhsp"
+    files = (folder / "domain.pddl", folder / "p01.pddl")
+    val = casplan("encode", *files, "--steps", 3)
+    exact = casplan("encode", *files, "--steps", 3, "--semantics", "exact")
+    assert val.returncode == exact.returncode == 0, val.stderr + exact.stderr
+    assert "\nend_by_waiting.\n" in exact.stdout and "\nend_by_waiting.\n" not in val.stdout
+    assert first_answer(val.stdout) == []
+    assert first_answer(exact.stdout) != []

@@ -20,6 +20,10 @@ def configure(parser) -> None:
                         help="encoding variant")
     parser.add_argument("--tolerance", type=positive_number, default=0.01, metavar="T",
                         help="least separation of interfering happenings (default 0.01)")
+    parser.add_argument("--semantics", choices=("val", "exact"), default="val",
+                        help="the reading the program plans for, as plan --semantics: val "
+                             "(VAL's, with its 1e-4 slack on comparisons; default) or exact "
+                             "(exact comparisons, the plan may end by waiting)")
     parser.add_argument("--full", action="store_true",
                         help="all of base.lp, not only the statements the planner grounds for this task")
 
@@ -27,12 +31,14 @@ def configure(parser) -> None:
 def run(args) -> int:
     from fractions import Fraction
 
-    from ..encode.facts import Options, base_program, encode
+    from ..encode.facts import base_program, encode, options_for
     from ..planner import DEFAULT_VARIANT
+    from ..semantics import semantics
     from ..task import load_task
     task = load_task(args.domain, args.problem)
-    encoding = encode(task, Options(variant=args.encoding or DEFAULT_VARIANT,
-                                    separation=Fraction(str(args.tolerance))))
+    encoding = encode(task, options_for(semantics(args.semantics),
+                                        variant=args.encoding or DEFAULT_VARIANT,
+                                        separation=Fraction(str(args.tolerance))))
     if args.full:        # what the left-out statements add can never hold for this task
         encoding.base, encoding.left_out = base_program(), 0
     if args.format == "ezcsp":

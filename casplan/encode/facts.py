@@ -13,6 +13,7 @@ from math import lcm
 
 from ..errors import UnsupportedError
 from ..record import field, record
+from ..semantics import Semantics
 from ..expr import Fluent, Op, comparisons_of, fluents_of, linear_form, uses_duration
 from ..task.model import DurativeAction, Effect, Task
 from .cascades import refiring
@@ -57,6 +58,14 @@ class Options:
     end_by_waiting: bool = False
     val_triggers: bool = True
     open_intervals: bool = False
+
+
+def options_for(semantics: Semantics, **options) -> Options:
+    """The encoding options that ``semantics`` (casplan/semantics.py) asks
+    for, with the other ``options`` as given."""
+    return Options(slack=semantics.slack, end_by_waiting=semantics.end_by_waiting,
+                   val_triggers=semantics.val_triggers, open_intervals=semantics.open_intervals,
+                   **options)
 
 
 @record
