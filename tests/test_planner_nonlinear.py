@@ -230,3 +230,18 @@ def test_planetary_lander_plans():
     task, result = solve("planetary-lander", "p01")
     assert_valid(task, result)
     assert result.steps == 10
+
+
+@pytest.mark.slow
+@pytest.mark.shared
+def test_zermelo_ship_turns_before_it_sails(tmp_path):
+    """zermelo p19: the ship must turn for minutes before sailing on brings it
+    closer to its goal; the numerical method finds such turns only from a
+    restart with random step durations (test_solve_numeric.py; without, the
+    search ran out of 60 s)."""
+    folder, out = BENCHMARKS / "zermelo", tmp_path / "plan.txt"
+    domain, problem = folder / "domain.pddl", folder / "p19.pddl"
+    done = casplan("plan", domain, problem, "--semantics", "exact", "--time-limit", "60", "-o", out)
+    assert done.returncode == 0, done.stderr
+    checked = casplan("validate", domain, problem, out, "--semantics", "exact")
+    assert checked.returncode == 0 and "Plan valid" in checked.stdout, checked.stdout

@@ -51,3 +51,43 @@ def test_margin_fits_between_close_bounds():
     found = numeric.solve(system.reduce().constraints, {"t": 1}, margin=1e-3)
     assert found is not None
     assert float(found["t"]) == pytest.approx(4 ** (1 / 3), abs=1e-8)
+
+
+def _turning_ship() -> list:
+    """A ship heading away from its goal (theta0 = -1.57 rad, 5 m/s) turns at
+    0.02 rad/s until tend(1), then sails straight on until tend(2), and must
+    end at 500 <= x <= 1000, 3000 <= y <= 3500 (zermelo's shape: the turn's
+    position is an integral of the heading's cosine and sine)."""
+    v, r, th0 = Fraction(5), Fraction(1, 50), Fraction(-157, 100)
+    t1, t2, var = P.variable("tend(1)"), P.variable("tend(2)"), P.variable
+    system = System()
+    system.add(P.add(var("th"), P.add(P.constant(th0), P.scale(t1, r)), -1), EQ, 1, "th")
+    system.add(P.add(var("y1"), P.add(P.scale(P.call("cos", "th"), -v / r),
+                                       P.constant(v / r * Fraction(math.cos(th0)))), -1), EQ, 2, "y1")
+    system.add(P.add(var("x1"), P.add(P.scale(P.call("sin", "th"), v / r),
+                                       P.constant(-v / r * Fraction(math.sin(th0)))), -1), EQ, 4, "x1")
+    sailing = P.add(t2, t1, -1)
+    system.add(P.add(var("y2"), P.add(var("y1"), P.scale(P.mul(P.call("sin", "th"), sailing), v)), -1),
+               EQ, 8, "y2")
+    system.add(P.add(var("x2"), P.add(var("x1"), P.scale(P.mul(P.call("cos", "th"), sailing), v)), -1),
+               EQ, 16, "x2")
+    for expr, op, bound in ((var("y2"), GE, 3000), (var("y2"), LE, 3500), (var("x2"), GE, 500),
+                            (var("x2"), LE, 1000), (t1, GE, 0), (sailing, GE, 0)):
+        system.add(P.add(expr, P.constant(-bound)), op, 32)
+    return system.reduce().constraints
+
+
+def test_random_step_durations_leave_the_shortest_steps_behind():
+    """From the linear solution (every step at its shortest), turning makes
+    things worse before it makes them better, and no descent leaves that
+    local minimum; one of three restarts with random step durations finds a
+    turn that ends heading for the goal (the planner tries one per failed
+    check: ``numeric.RESTARTS``)."""
+    constraints, start = _turning_ship(), {"tend(1)": Fraction(0), "tend(2)": Fraction(0)}
+    assert numeric.solve(constraints, start, restarts=0) is None
+    found = numeric.solve(constraints, start, restarts=3)
+    assert found is not None
+    values = {k: float(v) for k, v in found.items()}
+    assert 500 <= values["x2"] <= 1000 and 3000 <= values["y2"] <= 3500
+    assert 0 <= values["tend(1)"] <= values["tend(2)"]
+    assert numeric.solve(constraints, start, restarts=3) == found   # the seed is fixed: a run repeats

@@ -221,7 +221,8 @@ class NonlinearTheory:
             # Z3's models lie on the bounds (a fuel level of exactly 0 at the
             # bottom of its curve), which the validator's floats can tip over;
             # from there the numerical method finds one inside by its margin
-            return None, True, residual.values(numeric(residual.constraints, found, margin) or found)
+            return None, True, residual.values(numeric(residual.constraints, found, margin, restarts=0)
+                                              or found)
         if outcome == "unknown":                 # give up on this assignment
             counts["unknown"] += 1
         return found, outcome == "unsat", None

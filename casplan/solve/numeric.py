@@ -17,12 +17,17 @@ caller passes a larger margin then). The margin never takes more than a
 quarter of the room between the bounds on one expression (``_margins``). A pair of opposite inequalities counts as an equality. It
 starts from a solution of the linear constraints, and when it fails from
 there, tries again with its iterates kept inside the linear inequalities over
-the free variables that hold there (``_fenced``). When it fails, nothing is
-proven: the caller only skips the assignment for the current search.
+the free variables that hold there (``_fenced``). The linear solution has
+every step at its shortest, which can be a local minimum that no descent
+leaves (a ship heading away from its goal must turn for minutes before going
+on brings it closer: zermelo); so it then tries a start with random step
+durations (``_restarts``). When all fail, nothing is proven: the caller only
+skips the assignment for the current search.
 """
 from __future__ import annotations
 
 import math
+import random
 from fractions import Fraction
 from operator import mul
 
@@ -39,12 +44,18 @@ ITERATIONS = 60
 # iterations has stalled
 PATIENCE = 10
 STALL = 1e-2
+# starts tried after the linear solution's, with random step durations: on
+# zermelo and agile-robot one solved more problems than three, whose cost on
+# the checks that fail anyway slowed the search down more than they gained
+RESTARTS = 1
 
 
-def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict[str, Fraction] | None:
+def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6,
+          restarts: int = RESTARTS) -> dict[str, Fraction] | None:
     """Values of every variable of ``constraints`` (as from a Residual) that
     satisfy them, or None; inequalities are aimed at ``margin`` times their
-    bound (at least ``margin``) inside."""
+    bound (at least ``margin``) inside. From ``start``, and then from
+    ``restarts`` random starts (``_restarts``)."""
     order = definition_order(constraints)
     if order is None:
         return None
@@ -53,13 +64,34 @@ def solve(constraints, start: dict[str, Fraction], margin: float = 1e-6) -> dict
     r0 = shooting.residuals(x0)
     if r0 is None:
         return None
-    # free first, then fenced: fenced iterates stall more often, but free ones
-    # can leave for a basin they never leave (a turn of negative duration)
-    x = shooting.descend(x0, r0)
+    x = shooting.descend_from(x0, r0)
     if x is None:
-        project = _fenced(shooting.rest, shooting.free, x0)
-        x = shooting.descend(x0, r0, project) if project else None
+        for point in _restarts(shooting.free, x0, restarts):
+            r = shooting.residuals(point)
+            x = None if r is None else shooting.descend_from(point, r)
+            if x is not None:
+                break
     return None if x is None else shooting.values(x)
+
+
+def _restarts(free: list[str], x0: list[float], count: int) -> list[list[float]]:
+    """``count`` points like ``x0`` whose steps (the free end times
+    ``tend(i)``) each last longer by a random 1 to 10^3.5 time units, drawn
+    on a log scale: the durations of a plan span orders of magnitude that no
+    one scale covers. The seed is fixed, so that a run repeats."""
+    steps = sorted((int(v[5:-1]), i) for i, v in enumerate(free)
+                   if v.startswith("tend(") and v[5:-1].isdigit())
+    if not steps:
+        return []
+    rng = random.Random(0)
+    out = []
+    for _ in range(count):
+        x, later = list(x0), 0.0
+        for _, i in steps:
+            later += 10 ** rng.uniform(0, 3.5)
+            x[i] = x0[i] + later
+        out.append(x)
+    return out
 
 
 class _Shooting:
@@ -97,6 +129,16 @@ class _Shooting:
         final = self.residuals(point, aim=False)
         return final is not None and not any(abs(v) > TOLERANCE if op == EQ else v != 0.0
                                              for v, op in zip(final, self.ops))
+
+    def descend_from(self, x: list[float], r: list[float]) -> list[float] | None:
+        """A solution near ``x`` (residuals ``r``): free iterates first, then
+        fenced ones (fenced iterates stall more often, but free ones can leave
+        for a basin they never leave: a turn of negative duration)."""
+        found = self.descend(x, r)
+        if found is None:
+            project = _fenced(self.rest, self.free, x)
+            found = self.descend(x, r, project) if project else None
+        return found
 
     def descend(self, x: list[float], r: list[float], project=None) -> list[float] | None:
         """Levenberg-Marquardt from ``x`` (residuals ``r``), every iterate moved
