@@ -91,3 +91,14 @@ def test_random_step_durations_leave_the_shortest_steps_behind():
     assert 500 <= values["x2"] <= 1000 and 3000 <= values["y2"] <= 3500
     assert 0 <= values["tend(1)"] <= values["tend(2)"]
     assert numeric.solve(constraints, start, restarts=3) == found   # the seed is fixed: a run repeats
+
+
+def test_opposite_inequalities_are_solved_as_one_equality():
+    """x^2 - 2 >= 0 and x^2 - 2 <= 0 (and the same bound written negated,
+    2 - x^2 >= 0): aimed at margins inside each, they would pull apart; as
+    one equality, x = sqrt(2)."""
+    x2 = P.add(P.mul(P.variable("x"), P.variable("x")), P.constant(-2))
+    for pair in ([(x2, GE, 1, None), (x2, LE, 2, None)],
+                 [(x2, GE, 1, None), (P.scale(x2, Fraction(-1)), GE, 2, None)]):
+        found = numeric.solve(pair, {"x": Fraction(1)}, margin=1e-3)
+        assert found is not None and float(found["x"]) == pytest.approx(math.sqrt(2), abs=1e-8)

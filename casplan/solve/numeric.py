@@ -198,15 +198,16 @@ class _Shooting:
 
 def _equalities(constraints: list[tuple[RationalPoly, str]]) -> list[tuple[RationalPoly, str]]:
     """Opposite inequalities (p >= 0 and p <= 0) merged into p = 0."""
-    def key(p: RationalPoly, sign: int):
-        return frozenset((m, sign * c) for m, c in p.items())
-    ge = {key(p, 1 if op != LE else -1) for p, op in constraints if op != EQ}
+    def key(p: RationalPoly, negated: bool) -> frozenset:
+        return frozenset((m, -c) for m, c in p.items()) if negated else frozenset(p.items())
+    # each inequality as q >= 0 (its own key) and as -q >= 0 (its opposite's)
+    keys = [None if op == EQ else (key(p, op == LE), key(p, op != LE)) for p, op in constraints]
+    ge = {k[0] for k in keys if k is not None}
     out, seen = [], set()
-    for p, op in constraints:
-        k = key(p, 1 if op != LE else -1)
-        if op != EQ and key(p, -1 if op != LE else 1) in ge:
-            if k not in seen:
-                seen.update({k, key(p, -1 if op != LE else 1)})
+    for (p, op), k in zip(constraints, keys):
+        if k is not None and k[1] in ge:
+            if k[0] not in seen:
+                seen.update(k)
                 out.append((p, EQ))
         else:
             out.append((p, op))
