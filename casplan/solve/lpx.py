@@ -111,7 +111,8 @@ class IncrementalSolver:
             if encoding.flows.approximate:
                 from .approximate import Approximation
                 self.approximation = Approximation(encoding.flows)
-            self.nonlinear = NonlinearTheory(encoding.flows, self.approximation, derived)
+            self.nonlinear = NonlinearTheory(encoding.flows, self.theory.assignment,
+                                             self.approximation, derived)
             self.control.register_propagator(self.nonlinear)
         started = time.perf_counter()
         # clingo-lpx's AST rewriting leaves these programs as they are (and, run

@@ -58,8 +58,15 @@ class _Linear:
 class NonlinearTheory:
     """A clingo propagator for the polynomial constraints of a task."""
 
-    def __init__(self, flows: FlowModel, approximation=None, derived: dict | None = None):
+    def __init__(self, flows: FlowModel, linear_values, approximation=None,
+                 derived: dict | None = None):
         self.flows = flows
+        # thread id -> the (symbol, value) pairs of clingo-lpx's assignment in
+        # that thread (its check runs before this one's): a solution of the
+        # linear constraints, where the numerical method starts. Solving the
+        # residual's linear part afresh in a new clingo-lpx took longer than
+        # the descent on many a failed check.
+        self.linear_values = linear_values
         # derived values (casplan/encode/derived.py) by ident, shared with the
         # encoding, which a refinement may extend
         self.derived = {} if derived is None else derived
@@ -155,7 +162,7 @@ class NonlinearTheory:
                 system.add(poly, op, 1 << len(reasons), defines)
             reasons.append([lit])
         conflict, proven, self.solutions[thread] = self._solve(system.reduce(), bool(approximate),
-                                                              counts)
+                                                              counts, thread)
         counts["time"] += time.perf_counter() - started
         if conflict is None:
             return
@@ -177,8 +184,8 @@ class NonlinearTheory:
         the polynomials decided them (None: clingo-lpx's values stand)."""
         return self.solutions.get(thread)
 
-    def _solve(self, residual: Residual, approximate: bool, counts: dict[str, float]) \
-            -> tuple[int | None, bool, dict[str, Fraction] | None]:
+    def _solve(self, residual: Residual, approximate: bool, counts: dict[str, float],
+               thread: int) -> tuple[int | None, bool, dict[str, Fraction] | None]:
         """Solve a reduced system: (None, True, values), or the reasons of a
         conflict, whether it was proven, and None; ``counts``: the thread's counters."""
         if residual.conflict is not None:
@@ -195,7 +202,7 @@ class NonlinearTheory:
             return refuted, True, None
         # a numerical solution is enough: the plan is validated anyway, and it
         # spares loading Z3 where the search never needs a proof from it
-        start = _solve_linear([c for c in residual.constraints if P.degree(c[0]) <= 1]) or {}
+        start = {str(k): Fraction(v.string) for k, v in self.linear_values(thread)}
         # exact flows aim 1e-3 (relative) inside their bounds too: a fuel level
         # that just meets a checkpoint dips below 0 right beside it, and each
         # further expansion would only move the dip a little; where there is
