@@ -12,6 +12,7 @@ values of the answers it accepts.
 """
 from __future__ import annotations
 
+import contextlib
 import time
 from fractions import Fraction
 
@@ -105,13 +106,19 @@ class IncrementalSolver:
             self.theory.configure("propagate-conflicts", "yes")
         self.theory.register(self.control)
         self.nonlinear = self.approximation = None
+        # clingo-lpx writes the text of a value into a buffer that its solver
+        # threads share: where the non-linear theory reads values during the
+        # search (one thread's check beside another's model), reads take turns
+        self._reading = contextlib.nullcontext()
         if nonlinear:
+            import threading        # only here: importing it costs every run 0.3 ms
+            self._reading = threading.Lock()
             # lazy: the non-linear theory's modules take 10 ms to import, and linear tasks never need them
             from .nonlinear import NonlinearTheory
             if encoding.flows.approximate:
                 from .approximate import Approximation
                 self.approximation = Approximation(encoding.flows)
-            self.nonlinear = NonlinearTheory(encoding.flows, self.theory.assignment,
+            self.nonlinear = NonlinearTheory(encoding.flows, self.linear_values,
                                              self.approximation, derived)
             self.control.register_propagator(self.nonlinear)
         started = time.perf_counter()
@@ -192,10 +199,10 @@ class IncrementalSolver:
         found: list[Answer] = []
 
         def on_model(model: clingo.Model) -> bool:
-            self.theory.on_model(model)
+            with self._reading:
+                self.theory.on_model(model)
             solved = self.nonlinear and self.nonlinear.solution(model.thread_id)
-            values = solved or {str(k): Fraction(v.string)
-                                for k, v in self.theory.assignment(model.thread_id)}
+            values = solved or self.linear_values(model.thread_id)
             found.append(Answer(model.symbols(shown=True), values))
             return False
 
@@ -221,6 +228,11 @@ class IncrementalSolver:
         if found:
             return "sat", found[0], elapsed
         return ("timeout" if result.interrupted else "unsat"), None, elapsed
+
+    def linear_values(self, thread: int) -> dict[str, Fraction]:
+        """clingo-lpx's assignment in solver thread ``thread``, by variable name."""
+        with self._reading:
+            return {str(k): Fraction(v.string) for k, v in self.theory.assignment(thread)}
 
     def solve_ending_by_waiting(self, timeout: float | None) -> bool:
         """Whether the current horizon has a plan once the plan may end by

@@ -61,9 +61,9 @@ class NonlinearTheory:
     def __init__(self, flows: FlowModel, linear_values, approximation=None,
                  derived: dict | None = None):
         self.flows = flows
-        # thread id -> the (symbol, value) pairs of clingo-lpx's assignment in
-        # that thread (its check runs before this one's): a solution of the
-        # linear constraints, where the numerical method starts. Solving the
+        # thread id -> clingo-lpx's assignment in that thread by variable name
+        # (its check runs before this one's): a solution of the linear
+        # constraints, where the numerical method starts. Solving the
         # residual's linear part afresh in a new clingo-lpx took longer than
         # the descent on many a failed check.
         self.linear_values = linear_values
@@ -202,7 +202,7 @@ class NonlinearTheory:
             return refuted, True, None
         # a numerical solution is enough: the plan is validated anyway, and it
         # spares loading Z3 where the search never needs a proof from it
-        start = {str(k): Fraction(v.string) for k, v in self.linear_values(thread)}
+        start = self.linear_values(thread)
         # exact flows aim 1e-3 (relative) inside their bounds too: a fuel level
         # that just meets a checkpoint dips below 0 right beside it, and each
         # further expansion would only move the dip a little; where there is
