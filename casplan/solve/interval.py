@@ -27,7 +27,7 @@ from fractions import Fraction
 
 from ..expr import INTERNAL
 from . import polynomial as P
-from .numeric import definition_order
+from .numeric import definition_order, end_times
 from .polynomial import RationalPoly
 from .system import EQ, LE
 
@@ -49,7 +49,8 @@ def refute(constraints) -> int | None:
             why[defines] = reasons
     defined = {x for x, _ in order}
     checks = [(p, op, reasons) for p, op, reasons, defines in constraints if defines is None]
-    bounds = _Bounds(_end_times(constraints, defined), _integrals(order))
+    bounds = _Bounds(end_times(x for p, *_ in constraints for x in P.variables(p)
+                               if x not in defined), _integrals(order))
     free = [c for c in checks if P.degree(c[0]) <= 1 and not P.variables(c[0]) & defined]
     linear = [(bounds.in_durations(p), op, reasons) for p, op, reasons in free]
     found = bounds.linear(linear)
@@ -285,13 +286,6 @@ class _Bounds:
             if before == self.values:
                 break
         return None
-
-
-def _end_times(constraints, defined: set[str]) -> list[str]:
-    """The free end times, in the order of their steps."""
-    found = {x for p, *_ in constraints for x in P.variables(p)
-             if x.startswith("tend(") and x[5:-1].isdigit() and x not in defined}
-    return sorted(found, key=lambda x: int(x[5:-1]))
 
 
 def _integrals(order: list[tuple[str, RationalPoly]]) -> dict[str, tuple[str, Fraction, int]]:

@@ -79,19 +79,25 @@ def _restarts(free: list[str], x0: list[float], count: int) -> list[list[float]]
     ``tend(i)``) each last longer by a random 1 to 10^3.5 time units, drawn
     on a log scale: the durations of a plan span orders of magnitude that no
     one scale covers. The seed is fixed, so that a run repeats."""
-    steps = sorted((int(v[5:-1]), i) for i, v in enumerate(free)
-                   if v.startswith("tend(") and v[5:-1].isdigit())
+    position = {v: i for i, v in enumerate(free)}
+    steps = [position[v] for v in end_times(free)]
     if not steps:
         return []
     rng = random.Random(0)
     out = []
     for _ in range(count):
         x, later = list(x0), 0.0
-        for _, i in steps:
+        for i in steps:
             later += 10 ** rng.uniform(0, 3.5)
             x[i] = x0[i] + later
         out.append(x)
     return out
+
+
+def end_times(variables) -> list[str]:
+    """The end times ``tend(i)`` among ``variables``, in the order of their steps."""
+    found = {x for x in variables if x.startswith("tend(") and x[5:-1].isdigit()}
+    return sorted(found, key=lambda x: int(x[5:-1]))
 
 
 class _Shooting:
