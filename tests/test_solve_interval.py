@@ -172,9 +172,11 @@ def _exprel_k(k: int, c: Fraction, t: Fraction) -> Fraction:
         return Fraction(value)
 
 
-def _integral_system(op: str, c: Fraction, low: Fraction, high: Fraction, terms, check: str, value):
+def _integral_system(op: str, c: Fraction, low: Fraction, high: Fraction, terms, check: str, value,
+                     plain=()):
     """t in [low, high], w = c t, and ``sum(a * s^i * t^n * op(w)) check value``
-    over ``terms`` (a, i, n), with s = 2 exactly (a free variable)."""
+    over ``terms`` (a, i, n), plus ``a * s^i * t^n`` over ``plain``, with s = 2
+    exactly (a free variable)."""
     t, w, s = P.variable("t"), P.variable("w"), P.variable("s")
     system = System()
     system.add(P.add(t, P.constant(-low)), GE, 1)
@@ -184,6 +186,8 @@ def _integral_system(op: str, c: Fraction, low: Fraction, high: Fraction, terms,
     p = P.constant(-value)
     for a, i, n in terms:
         p = P.add(p, P.mul(P.mul(P.power(s, i), P.power(t, n)), P.call(op, "w")), a)
+    for a, i, n in plain:
+        p = P.add(p, P.mul(P.power(s, i), P.power(t, n)), a)
     system.add(p, check, 16)
     return system.reduce().constraints
 
@@ -347,3 +351,49 @@ def test_products_of_end_times_are_never_refuted_where_they_hold(lengths, terms,
         value += c * times[0] ** i * times[-1] ** j
     system.add(P.add(p, P.constant(-value)), check, bit)
     assert interval.refute(system.reduce().constraints) is None
+
+
+def _braking_system(rate: Fraction, speed: Fraction, reach: Fraction, check: str):
+    """t in [1/100, 10^6], w = -rate t, and the distance covered while braking
+    from ``speed`` (v' = -rate v), ``speed t - rate speed t^2 exprel2(-rate t)``,
+    ``check reach``: the closed form's two terms, as the encoding writes them."""
+    t, w = P.variable("t"), P.variable("w")
+    system = System()
+    system.add(P.add(t, P.constant(Fraction(-1, 100))), GE, 1)
+    system.add(P.add(t, P.constant(-10 ** 6)), LE, 2)
+    system.add(P.add(w, t, rate), EQ, 4, "w")
+    distance = P.add(P.scale(t, speed), P.mul(P.power(t, 2), P.call("exprel2", "w")), -rate * speed)
+    system.add(P.add(distance, P.constant(-reach)), check, 8)
+    return system.reduce().constraints
+
+
+def test_a_braking_distance_is_bounded_by_where_it_comes_to_rest():
+    """Braking from -1.11 at rate 2 covers -1.11 (1 - e^(-2t)) / 2, never less
+    than -0.555 however long it lasts; apart, its terms -1.11 t and 2.22 t^2
+    exprel2(-2t) grow without bound, and together they are -1.11 t exprel(-2t)
+    (t^2 exprel2(ct) = (t exprel(ct) - t) / c), whose bounds show it: a robot
+    moving left cannot brake its way 0.5 to the right, nor 0.56 to the left,
+    and it can come 0.55 to the left."""
+    rate, speed = Fraction(2), Fraction(-111, 100)
+    assert interval.refute(_braking_system(rate, speed, Fraction(1, 2), GE)) == 1 | 2 | 4 | 8
+    assert interval.refute(_braking_system(rate, speed, Fraction(-56, 100), LE)) == 1 | 2 | 4 | 8
+    assert interval.refute(_braking_system(rate, speed, Fraction(-55, 100), LE)) is None
+
+
+@settings(max_examples=100, deadline=None)
+@given(nonzero, st.fractions(-4, 12, max_denominator=16), st.fractions(0, 3, max_denominator=8),
+       st.fractions(0, 1), st.lists(st.tuples(coefficient, st.integers(0, 1), st.integers(0, 1)),
+                                    min_size=1, max_size=3),
+       st.lists(st.tuples(coefficient, st.integers(0, 1), st.integers(0, 2)), max_size=3),
+       st.sampled_from([EQ, GE, LE]))
+def test_exprel2_beside_plain_powers_of_t_is_bounded_around_its_true_value(
+        c, low, width, at, shaped, plain, check):
+    """t^(2+n) exprel2(c t) terms beside plain a s^i t^n ones (which the lower
+    form of exprel2 adds to or cancels): ``p check p(t0)`` at any t0 in the
+    interval is never refuted."""
+    high, t0 = low + width, low + at * width
+    terms = [(a, i, 2 + n) for a, i, n in shaped]
+    value = sum(a * 2 ** i * t0 ** (n - 2) * _exprel_k(2, c, t0) for a, i, n in terms) + \
+        sum(a * 2 ** i * t0 ** n for a, i, n in plain)
+    constraints = _integral_system("exprel2", c, low, high, terms, check, value, plain)
+    assert interval.refute(constraints) is None

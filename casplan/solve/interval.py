@@ -165,6 +165,50 @@ class _Bounds:
             self.set(x, (lo, hi), reasons)
 
     def poly(self, p: RationalPoly, skip: str | None = None) -> Interval:
+        """The bounds of ``p`` (without its terms in ``skip``), and where it
+        holds t^2 exprel2(c t), also those of ``p`` with it written as
+        (t exprel(c t) - t) / c (``_lowered``): both hold, so the tighter
+        ends of the two do."""
+        value = self._poly(p, skip)
+        lowered = self._lowered(p)
+        if lowered is not None:
+            other = self._poly(lowered, skip)
+            tighter = max(value[0], other[0]), min(value[1], other[1])
+            if tighter[0] <= tighter[1]:
+                value = tighter
+        return value
+
+    def _lowered(self, p: RationalPoly) -> RationalPoly | None:
+        """``p`` with each t^k exprel2(c t) (k >= 2) written as t^(k-2) times
+        (t exprel(c t) - t) / c, or None where it has none. A distance
+        covered while braking, v0 t + (-k v0) t^2 exprel2(-k t), has terms
+        that grow without bound apart, and together are v0 t exprel(-k t),
+        which tends to v0 / k: bounds see that only in the lower form."""
+        if not self.integrals:
+            return None
+        out: RationalPoly | None = None
+        for mono, c in p.items():
+            call = next((x for x, n in mono if n == 1 and x in self.integrals
+                         and self.integrals[x][2] == 2), None)
+            if call is None:
+                continue
+            t, rate, _ = self.integrals[call]
+            powers = dict(mono)
+            if powers.get(t, 0) < 2:
+                continue
+            if out is None:
+                out = dict(p)
+            P._add_term(out, mono, -c)
+            lower = f"call(exprel,{t}*{rate})"
+            self.integrals.setdefault(lower, (t, rate, 1))
+            del powers[call]
+            powers[t] -= 1
+            linear = tuple(sorted((x, n) for x, n in powers.items() if n))
+            P._add_term(out, tuple(sorted({**powers, lower: 1}.items())), c / rate)
+            P._add_term(out, linear, -c / rate)
+        return out
+
+    def _poly(self, p: RationalPoly, skip: str | None = None) -> Interval:
         """The bounds of ``p`` (without its terms in ``skip``). The terms
         linear in one end time are gathered by what else they hold (their
         rest), and each rest's linear form in the end times is bounded
