@@ -116,6 +116,13 @@ def refinement(encoding: Encoding, decoded: Decoded, report: Report, count: int,
     first = count * POINTS
     steps = decoded.steps
     points, source = _invariant(encoding, report, steps)
+    approximate = _approximate_steps(encoding, decoded)
+    if points and _repeated(points, report, seen):
+        # the checkpoint there changed nothing: the flow's error let the
+        # candidate through (a finer discretisation), or it met the
+        # invariant there too closely for the validator's floats
+        return Refinement("discretise") if points[0][0] in approximate else \
+            forbid(encoding, decoded, count)
     if points:
         cond = encoding.conditions.condition(report.condition)
         text = "\n".join(encoding.conditions.take_new()) + "".join(
@@ -125,7 +132,6 @@ def refinement(encoding: Encoding, decoded: Decoded, report: Report, count: int,
                           [(part, [])] + [("expansion", [first + k, step])
                                           for k, (step, _) in enumerate(points)])
     point = _unforeseen(encoding, report, steps)
-    approximate = _approximate_steps(encoding, decoded)
     if point is not None and not (point[0] in approximate and _flow_error(point, seen)):
         step, fraction, term = point
         if seen is not None:
@@ -221,6 +227,20 @@ def _flow_error(point, seen: dict | None) -> bool:
         return True
     return fraction < NEAR and (seen is None or
                                 any(f < NEAR for f in seen.get((step, term), ())))
+
+
+def _repeated(points: list[tuple[int, Fraction]], report: Report, seen: dict | None) -> bool:
+    """Whether the invariant's first failure inside a step is where an
+    earlier refinement put a checkpoint for it (recorded in ``seen``): the
+    candidate met it there, and the validator found it false all the same
+    (a robot that comes to rest, after a day, a hair outside its surface)."""
+    if seen is None:
+        return False
+    step, fraction = points[0]
+    earlier = seen.setdefault((step, str(report.condition)), [])
+    repeated = any(abs(fraction - f) <= EDGE for f in earlier)
+    earlier.extend(f for _, f in points)
+    return repeated
 
 
 def _invariant(encoding: Encoding, report: Report, steps: tuple[Step, ...]):
