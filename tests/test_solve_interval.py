@@ -163,9 +163,13 @@ def test_a_call_is_bounded_around_its_value(op, x0, width, c, op2):
 
 
 def _exprel_k(k: int, c: Fraction, t: Fraction) -> Fraction:
-    """t^k exprel_k(c t) = (e^{ct} - 1)/c or (e^{ct} - 1 - ct)/c^2 to 40 digits."""
+    """t^k exprel_k(c t) = (e^{ct} - 1)/c or (e^{ct} - 1 - ct)/c^2 to 40
+    digits: the subtractions cancel about k digits for each power of ten by
+    which ct is below 1, which the working precision adds."""
     with decimal.localcontext() as context:
-        context.prec = 40
+        x = abs(c * t)
+        small = len(str(x.denominator)) - len(str(x.numerator)) + 1 if 0 < x < 1 else 0
+        context.prec = 40 + k * small
         ct = Decimal(c.numerator) * Decimal(t.numerator) / (Decimal(c.denominator) * Decimal(t.denominator))
         d = Decimal(c.numerator) / Decimal(c.denominator)
         value = (ct.exp() - 1) / d if k == 1 else (ct.exp() - 1 - ct) / (d * d)
