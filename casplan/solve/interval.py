@@ -105,7 +105,11 @@ class _Bounds:
 
     def __init__(self, ends: list[str], integrals: dict[str, tuple[str, Fraction, int]]) -> None:
         self.values: dict[str, Interval] = {}
-        self.integrals = integrals
+        # each exprel2 call -> the exprel of the same argument, which the
+        # lower form of a polynomial holds (``_lowered``); bounded as a shape too
+        self.lower = {x: f"call(exprel,{t}*{c})" for x, (t, c, k) in integrals.items() if k == 2}
+        self.integrals = {**integrals, **{self.lower[x]: (integrals[x][0], integrals[x][1], 1)
+                                          for x in self.lower}}
         self.reasons: dict[str, int] = {}
         self.ends = {x: j for j, x in enumerate(ends)}
         self.names = ends
@@ -184,28 +188,24 @@ class _Bounds:
         covered while braking, v0 t + (-k v0) t^2 exprel2(-k t), has terms
         that grow without bound apart, and together are v0 t exprel(-k t),
         which tends to v0 / k: bounds see that only in the lower form."""
-        if not self.integrals:
+        if not self.lower:
             return None
         out: RationalPoly | None = None
         for mono, c in p.items():
-            call = next((x for x, n in mono if n == 1 and x in self.integrals
-                         and self.integrals[x][2] == 2), None)
+            call = next((x for x, n in mono if n == 1 and x in self.lower), None)
             if call is None:
                 continue
             t, rate, _ = self.integrals[call]
             powers = dict(mono)
             if powers.get(t, 0) < 2:
                 continue
-            if out is None:
-                out = dict(p)
-            P._add_term(out, mono, -c)
-            lower = f"call(exprel,{t}*{rate})"
-            self.integrals.setdefault(lower, (t, rate, 1))
             del powers[call]
             powers[t] -= 1
-            linear = tuple(sorted((x, n) for x, n in powers.items() if n))
-            P._add_term(out, tuple(sorted({**powers, lower: 1}.items())), c / rate)
-            P._add_term(out, linear, -c / rate)
+            # c t^k exprel2 = (c / rate) t^(k-1) exprel - (c / rate) t^(k-1)
+            linear = tuple(sorted(powers.items()))
+            shaped = tuple(sorted({**powers, self.lower[call]: 1}.items()))
+            change = {mono: -c, shaped: c / rate, linear: -c / rate}
+            out = P.add(p if out is None else out, change)
         return out
 
     def _poly(self, p: RationalPoly, skip: str | None = None) -> Interval:
