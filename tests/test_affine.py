@@ -15,7 +15,7 @@ from casplan.expr import INTERNAL, Fluent, Op, evaluate, num
 from casplan.solve import interval
 from casplan.solve import polynomial as P
 from casplan.solve.system import EQ, GE, LE, System
-from casplan.task.dynamics import TIME, affine_antiderivative, affine_rates
+from casplan.task.dynamics import TIME, linear_antiderivative, linear_flows
 from casplan.validate.flow import Flow
 from tests.helpers import casplan, integrate
 
@@ -61,20 +61,23 @@ def test_contribution_in_closed_form_against_integration(fan):
     rates = {TEMP: WARMING, OTHER: Op("neg", (OTHER,))}
     start = {TEMP: 15.0, SUPPLY: 24.0, FAN: fan, OTHER: 2.0}
     for rate in (WARMING, Op("-", (num(3), Op("*", (num(2), TEMP)))), Op("+", (TEMP, OTHER))):
-        found = affine_antiderivative(rate, rates)
+        found = linear_antiderivative(rate, rates)
         assert found is not None
         total = integrate({**rates, Fluent("x"): rate}, {**start, Fluent("x"): 0.0}, 3.0,
                           steps=4000)[Fluent("x")]
         assert evaluate(found, {**start, TIME: 3.0}) == pytest.approx(total, rel=1e-10, abs=1e-10)
 
 
-def test_coupled_or_quadratic_rates_are_not_affine():
-    """x' = y, y' = -x (an oscillator) and x' = -x^2 need another method."""
+def test_coupled_or_quadratic_rates_have_no_affine_closed_form():
+    """x' = y, y' = x (they drive each other without turning), x' = -x^2 and
+    x' = fan * y, y' = -fan * x (a turn rate that is no number) need another
+    method; x' = fan (supply - x) has one."""
     x, y = Fluent("x"), Fluent("y")
-    assert affine_rates({x: y, y: Op("neg", (x,))}) is None
-    assert affine_rates({x: Op("neg", (Op("*", (x, x)),))}) is None
-    assert affine_antiderivative(Op("*", (x, x)), {x: Op("neg", (x,))}) is None
-    assert affine_rates({x: Op("*", (FAN, Op("-", (SUPPLY, x))))})[x] is not None
+    assert linear_flows({x: y, y: x}) is None
+    assert linear_flows({x: Op("neg", (Op("*", (x, x)),))}) is None
+    assert linear_antiderivative(Op("*", (x, x)), {x: Op("neg", (x,))}) is None
+    assert linear_flows({x: Op("*", (FAN, y)), y: Op("neg", (Op("*", (FAN, x)),))}) is None
+    assert linear_flows({x: Op("*", (FAN, Op("-", (SUPPLY, x))))}).values[x] is not None
 
 
 def test_validator_follows_the_closed_form():

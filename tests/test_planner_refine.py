@@ -140,26 +140,26 @@ def test_an_invariant_false_from_a_step_start_gets_a_checkpoint_inside_the_step(
     assert step.parts[1:] == [("expansion", [POINTS, 2])]
 
 
-AGILE_RESTING = """5.012884096: (decelerate)
-5.023881878: (steer_left)
-7.056315124: (decelerate)
-416488.7961: (steer_right)
+AGILE_DIPPING = """0.01: (step)
+6.17: (steer_left)
+9.31: (decelerate)
 """
 
 
 @pytest.mark.shared
 def test_an_invariant_failing_again_at_its_checkpoint_forbids_the_candidate():
-    """agile-robot p01 under exact semantics, a candidate whose robot comes to
-    rest, after days, a hair from the edge of its surface: the validator finds
-    y just below 0 some 72863 s into the last step. That gets checkpoints; a
-    candidate that fails at the same point of the same step again met the
-    invariant at the checkpoint in the encoding, and more checkpoints there
-    would only bring it back, refinement after refinement: it is forbidden."""
+    """agile-robot p01 under exact semantics, a candidate that steers left
+    half a circle from y = 0.5 while heading down: y is above 0 where the
+    step starts and ends but dips below it from 6.662 s. That gets
+    checkpoints; a candidate that fails at the same point of the same step
+    again met the invariant at the checkpoint in the encoding, and more
+    checkpoints there would only bring it back, refinement after
+    refinement: it is forbidden."""
     from casplan.semantics import EXACT
     task = task_of("agile-robot")
-    report = validate(task, read_plan(AGILE_RESTING, task, semantics=EXACT), 0.01, EXACT)
-    assert report.category == "invariant" and 72000 < report.instant < 73000
-    times = [Fraction(line.split(":")[0]) for line in AGILE_RESTING.splitlines()]
+    report = validate(task, read_plan(AGILE_DIPPING, task, semantics=EXACT), 0.01, EXACT)
+    assert report.category == "invariant" and report.instant == pytest.approx(6.661952346)
+    times = [Fraction(line.split(":")[0]) for line in AGILE_DIPPING.splitlines()]
     steps = tuple(Step(i, a, b) for i, (a, b) in enumerate(zip([Fraction(0)] + times, times)))
     decoded, encoding, seen = Decoded(steps, (), (), ()), encode(task), {}
     assert refinement(encoding, decoded, report, 1, seen).kind == "checkpoint"

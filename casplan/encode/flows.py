@@ -36,7 +36,7 @@ from math import lcm
 
 from ..errors import UnsupportedError
 from ..record import field, record, replace
-from ..task.dynamics import (ExprPoly, affine_antiderivative, antiderivative, closed_form, integral,
+from ..task.dynamics import (ExprPoly, antiderivative, closed_form, integral, linear_antiderivative,
                              total_rates)
 from ..expr import Expr, Fluent, Num, Op, degree, fluents_of, linear_form, simplify, uses_duration
 from ..task.model import Rate
@@ -75,14 +75,15 @@ class Context:
     @cached_property
     def integral(self) -> Expr | None:
         """The contribution in the elapsed time t in closed form with sin, cos
-        or exp (casplan.task.dynamics.antiderivative), or along flows whose
-        rates are affine in their own fluents (affine_antiderivative), where
-        it is no polynomial, else None."""
+        or exp (casplan.task.dynamics.antiderivative), or along linear flows
+        with constant coefficients (linear_antiderivative: rates affine in
+        their own fluents, velocities that turn), where it is no polynomial,
+        else None."""
         if self.poly is not None:
             return None
         flows = closed_form(self.rates)
         if flows is None:
-            return affine_antiderivative(self.rate, self.rates)
+            return linear_antiderivative(self.rate, self.rates)
         return antiderivative(self.rate, flows)
 
     @property

@@ -9,12 +9,14 @@ the start of the step: x(t) = x(0) + integral of its rate. That polynomial is
 exact, so an encoding built on it has no discretisation error. Two more
 cases have exact integrals with functions that only the numerical method
 evaluates: sin, cos and exp of arguments linear in t (``antiderivative``), and
-rates affine in their own fluent, x' = c0 + c1*x (``affine_antiderivative``).
+linear rates with constant coefficients whose fluents drive only themselves
+or turn in pairs, x' = c0 + c1*x or a velocity that rotates
+(``linear_antiderivative``).
 """
 from __future__ import annotations
 
 from fractions import Fraction
-from typing import Iterable, Mapping
+from typing import Iterable, Mapping, NamedTuple
 
 from ..expr import ZERO, DurationVar, Expr, Fluent, Num, Op, degree, fluents_of, simplify
 from .model import Rate
@@ -253,49 +255,181 @@ def _scale_series(series: Series, k: Expr) -> Series:
 
 
 # --------------------------------------------------------------------------
-# flows whose rate is affine in their own fluent
+# flows whose rates are linear with coefficients constant in the step
 
-def affine_rates(rates: Mapping[Fluent, Expr]) -> dict[Fluent, tuple[Expr, Expr]] | None:
-    """``(c0, c1)`` of every changing fluent x whose total rate is c0 + c1*x,
-    c0 and c1 reading no changing fluent (a room that warms towards its
-    supply air at a rate set by its air flow), or None when some rate is not
-    of that form (two fluents that drive each other, a rate in x^2)."""
+class LinearFlows(NamedTuple):
+    """The closed forms of fluents that follow x' = A x + c with A and c
+    constant in the step (``linear_flows``)."""
+    values: dict[Fluent, Expr]      # each fluent at TIME, over the values at the start
+    turn: Fraction                  # the fastest turn rate |b| of a rotating pair, or 0
+
+
+# linear rates: k0 and the coefficients k (none of them 0) of the fluents they read
+Forms = Mapping[Fluent, tuple[Expr, dict[Fluent, Expr]]]
+
+
+def linear_flows(rates: Mapping[Fluent, Expr]) -> LinearFlows | None:
+    """The exact flows of the changing fluents when their rates are linear in
+    them with coefficients that read none of them, and the fluents fall into
+    blocks that read only themselves, of two kinds; None otherwise:
+
+    - x' = c0 + c1*x (a room that warms towards its supply air at a rate set
+      by its air flow): with d = c0 + c1*x(0), x(t) = x(0) + d t exprel(c1 t)
+      and its integral x(0) t + d t^2 exprel2(c1 t), so that a coefficient c1
+      of 0 (a fan that is off) needs no case of its own;
+    - p' = a p + b q, q' = -b p + a q with numbers a and b (a velocity that
+      turns at the constant rate b while it grows or decays at rate a):
+      p(t) = e^(at) (p(0) cos bt + q(0) sin bt), q(t) = e^(at) (q(0) cos bt -
+      p(0) sin bt), integrated as ``_turning_integrals`` says.
+
+    Fluents that no changing fluent's rate reads and whose own rate reads
+    only block fluents (the position of a robot whose velocity turns) are
+    their start value plus the integral of their rate. Sources that cancel
+    (steering left and right at once) are added up first: their
+    coefficients are 0."""
     changing = set(rates)
-    if any(fluents_of(rate) & changing - {f} for f, rate in rates.items()):
+    reads = {f: fluents_of(rate) & changing for f, rate in rates.items()}
+    read = set().union(*(r - {f} for f, r in reads.items()))
+    if any(len(reads[f] - {f}) > 1 for f in read):
         return None     # the cheap test first: long rates are slow to take apart
-    out = {}
-    for f, rate in rates.items():
-        form = _linear(rate, changing)     # reads no other changing fluent: tested above
-        if form is None:
-            return None
-        out[f] = form[0], form[1].get(f, ZERO)
-    return out
+    forms = _forms(rates, changing)
+    if forms is None:
+        return None
+    blocks = {f: form for f, form in forms.items() if f in read or f in form[1]}
+    solved = _blocks(blocks)
+    if solved is None:
+        return None
+    values, integrals, turn = solved
+    for f, (k0, ks) in forms.items():
+        if f not in blocks:
+            if not ks.keys() <= blocks.keys():
+                return None
+            values[f] = simplify(Op("+", (f, _integral(k0, ks, integrals))))
+    return LinearFlows(values, turn)
 
 
-def affine_antiderivative(rate: Expr, rates: Mapping[Fluent, Expr]) -> Expr | None:
-    """The integral from 0 to ``TIME`` of ``rate`` when every changing fluent
-    follows x' = c0 + c1*x (``affine_rates``) and ``rate`` is k0 + sum k*x
-    over them with k0, k constant in the step, exact; None otherwise. With
-    d = c0 + c1*x(0), x(t) = x(0) + d t exprel(c1 t) and the integral of x
-    is x(0) t + d t^2 exprel2(c1 t), so a coefficient c1 of 0 (a fan that is
-    off) needs no case of its own. A rate that is x's whole rate (its only
+def linear_antiderivative(rate: Expr, rates: Mapping[Fluent, Expr]) -> Expr | None:
+    """The integral from 0 to ``TIME`` of ``rate`` when the changing fluents
+    it reads are blocks of ``linear_flows`` (``rates``, theirs) and ``rate``
+    is k0 + sum k*x over them with k0, k constant in the step, exact; None
+    otherwise. A rate that is a one-fluent block's whole rate (its only
     source) contributes x(t) - x(0) = d t exprel(c1 t): the same value
     (exprel(z) = 1 + z exprel2(z)) without the difference of terms that
     cancel as c1 t grows, which interval bounds could not see through."""
-    affine = affine_rates(rates)
-    form = _linear(rate, set(rates))
-    if affine is None or form is None:
+    changing = set(rates)
+    form, forms = _form(rate, changing), _forms(rates, changing)
+    solved = _blocks(forms) if form is not None and forms is not None else None
+    if solved is None:
         return None
     k0, ks = form
-    if len(ks) == 1 and (k0, *ks.values()) == affine[next(iter(ks))]:
-        f = next(iter(ks))
-        return simplify(Op("*", (_drift(f, *affine[f]), TIME, _shape("exprel", affine[f][1]))))
-    terms = [Op("*", (k0, TIME))]
-    for f, k in ks.items():
-        drift = _drift(f, *affine[f])
-        shape = _shape("exprel2", affine[f][1])
-        terms.append(Op("*", (k, Op("+", (Op("*", (f, TIME)), Op("*", (drift, TIME, TIME, shape)))))))
-    return simplify(Op("+", tuple(terms)))
+    if len(ks) == 1:
+        (f, k), = ks.items()
+        c0, own = forms[f]
+        if own.keys() <= {f} and (k0, k) == (c0, own.get(f, ZERO)):
+            return simplify(Op("*", (_drift(f, c0, k), TIME, _shape("exprel", k))))
+    return simplify(_integral(k0, ks, solved[1]))
+
+
+def _forms(rates: Mapping[Fluent, Expr], changing: set[Fluent]) -> dict | None:
+    """The linear forms (``Forms``) of ``rates``, or None if one has none."""
+    out = {}
+    for f, rate in rates.items():
+        out[f] = _form(rate, changing)
+        if out[f] is None:
+            return None
+    return out
+
+
+def _form(expr: Expr, changing: set[Fluent]) -> tuple[Expr, dict[Fluent, Expr]] | None:
+    """``expr`` as k0 + sum k*x over the ``changing`` fluents, no k of 0
+    (``_linear``), or None."""
+    form = _linear(expr, changing)
+    return None if form is None else (form[0], {g: k for g, k in form[1].items() if k != ZERO})
+
+
+def _integral(k0: Expr, ks: Mapping[Fluent, Expr], integrals: Mapping[Fluent, Expr]) -> Expr:
+    """The integral of k0 + sum k*x from 0 to TIME, from those of the x."""
+    return Op("+", (Op("*", (k0, TIME)), *(Op("*", (k, integrals[g])) for g, k in ks.items())))
+
+
+def _blocks(forms: Forms) -> tuple[dict[Fluent, Expr], dict[Fluent, Expr], Fraction] | None:
+    """Values and integrals at TIME of the fluents of ``forms`` when they fall
+    into the blocks of ``linear_flows``, and the fastest turn rate; None
+    where they do not."""
+    values: dict[Fluent, Expr] = {}
+    integrals: dict[Fluent, Expr] = {}
+    turn = Fraction(0)
+    for f, (c0, ks) in forms.items():
+        if f in values:
+            continue
+        if ks.keys() <= {f}:
+            c1 = ks.get(f, ZERO)
+            drift = _drift(f, c0, c1)
+            values[f] = simplify(Op("+", (f, Op("*", (drift, TIME, _shape("exprel", c1))))))
+            integrals[f] = simplify(Op("+", (Op("*", (f, TIME)),
+                                             Op("*", (drift, TIME, TIME, _shape("exprel2", c1))))))
+            continue
+        pair = _pair(f, forms)
+        if pair is None:
+            return None
+        q, a, b = pair
+        values.update(_turning_values(f, q, a, b))
+        integrals.update(_turning_integrals(f, q, a, b))
+        turn = max(turn, abs(b))
+    return values, integrals, turn
+
+
+def _pair(p: Fluent, forms: Forms) -> tuple[Fluent, Fraction, Fraction] | None:
+    """``(q, a, b)`` when p' = a p + b q and q' = -b p + a q, a and b numbers
+    and b not 0, with no constant terms; None otherwise."""
+    c0, ks = forms[p]
+    others = ks.keys() - {p}
+    if len(others) != 1 or c0 != ZERO:
+        return None
+    (q,) = others
+    d0, ls = forms.get(q, (None, {}))
+    if d0 != ZERO or ls.keys() - {q} != {p}:
+        return None
+    a, b, a2, minus_b = (ks.get(p, ZERO), ks[q], ls.get(q, ZERO), ls[p])
+    if not all(isinstance(k, Num) for k in (a, b, a2, minus_b)):
+        return None
+    if a.value != a2.value or b.value != -minus_b.value:
+        return None
+    return q, a.value, b.value
+
+
+def _turning_values(p: Fluent, q: Fluent, a: Fraction, b: Fraction) -> dict[Fluent, Expr]:
+    grow, cos, sin = _waves(a, b)
+    return {p: simplify(Op("*", (grow, Op("+", (Op("*", (p, cos)), Op("*", (q, sin))))))),
+            q: simplify(Op("*", (grow, Op("-", (Op("*", (q, cos)), Op("*", (p, sin)))))))}
+
+
+def _turning_integrals(p: Fluent, q: Fluent, a: Fraction, b: Fraction) -> dict[Fluent, Expr]:
+    """With C and S the integrals of e^(as) cos bs and e^(as) sin bs from 0
+    to t, those of p and q are p(0) C + q(0) S and q(0) C - p(0) S. For
+    a = 0, C = sin(bt)/b and S = (1 - cos bt)/b; otherwise C = (e^(at)
+    (a cos bt + b sin bt) - a)/(a^2 + b^2) and S = (e^(at) (a sin bt -
+    b cos bt) + b)/(a^2 + b^2). Both are bounded where the flow is, which
+    interval bounds need (t sinc would grow with t)."""
+    grow, cos, sin = _waves(a, b)
+    if a == 0:
+        c = Op("*", (Num(1 / b), sin))
+        s = Op("*", (Num(1 / b), Op("-", (Num(Fraction(1)), cos))))
+    else:
+        norm = Num(1 / (a * a + b * b))
+        c = Op("*", (norm, Op("-", (Op("*", (grow, Op("+", (Op("*", (Num(a), cos)),
+                                                           Op("*", (Num(b), sin)))))), Num(a)))))
+        s = Op("*", (norm, Op("+", (Op("*", (grow, Op("-", (Op("*", (Num(a), sin)),
+                                                           Op("*", (Num(b), cos)))))), Num(b)))))
+    return {p: simplify(Op("+", (Op("*", (p, c)), Op("*", (q, s))))),
+            q: simplify(Op("-", (Op("*", (q, c)), Op("*", (p, s)))))}
+
+
+def _waves(a: Fraction, b: Fraction) -> tuple[Expr, Expr, Expr]:
+    """e^(a TIME), cos(b TIME) and sin(b TIME)."""
+    bt = Op("*", (Num(b), TIME))
+    grow = Op("exp", (Op("*", (Num(a), TIME)),)) if a else Num(Fraction(1))
+    return grow, Op("cos", (bt,)), Op("sin", (bt,))
 
 
 def _drift(f: Fluent, c0: Expr, c1: Expr) -> Expr:

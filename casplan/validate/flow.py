@@ -5,10 +5,12 @@ The rates form an ODE ``dx/dt = f(x)``. When every rate is a polynomial in
 fluents that are solved before it (constant rates, the car's v' = a, d' = v,
 the generator's fuel' = 0.1 * ptime^2, ...) the solution is computed exactly as
 polynomials in the elapsed time, and conditions along it become polynomials
-whose roots are the instants they change. When every fluent's rate is affine
-in the fluent itself with coefficients that do not change (a room that warms
-towards its supply air: x' = c0 + c1*x), each fluent is
-x(0) + (c0 + c1*x(0)) t exprel(c1 t), to the last bits. Otherwise (a cycle, a
+whose roots are the instants they change. When the rates are linear with
+coefficients that do not change and the fluents drive only themselves (a
+room that warms towards its supply air: x' = c0 + c1*x) or turn in pairs (a
+velocity that rotates), with fluents such as a position integrating them,
+their closed forms (``casplan.task.dynamics.linear_flows``) are evaluated,
+to the last bits. Otherwise (a cycle, a
 rate that is not a polynomial) the ODE is integrated with an adaptive
 Dormand-Prince 5(4) method to a relative and absolute error of about 1e-10
 per unit of time. In both cases conditions are located by sampling and
@@ -28,8 +30,8 @@ from fractions import Fraction
 from typing import Callable, Mapping
 
 from ..limits import checkpoint
-from ..expr import INTERNAL, DurationVar, Expr, Fluent, Num, Op, as_float, compile_expr, fluents_of
-from ..task.dynamics import affine_rates
+from ..expr import DurationVar, Expr, Fluent, Num, Op, as_float, compile_expr, fluents_of
+from ..task.dynamics import TIME, linear_flows
 from .conditions import value
 from .poly import FloatPoly, ZERO_POLY
 
@@ -75,8 +77,8 @@ class Flow:
             value(f, self.start)   # raises Undefined for a fluent without a value
         self._read = tuple(sorted(read - set(self.changing), key=str))
         self.polys = self._solve_polynomially()
-        self.affine = self._solve_affinely() if self.polys is None else None
-        if self.polys is None and self.affine is None:
+        self.linear = self._solve_linearly() if self.polys is None else None
+        if self.polys is None and self.linear is None:
             self._integrate()
 
     # ------------------------------------------------------------ exact case
@@ -96,14 +98,47 @@ class Flow:
                 polys[f] = rate.integral(self.start[f])
         return polys
 
-    def _solve_affinely(self) -> dict[Fluent, tuple[float, float, float]] | None:
-        """``(x(0), x'(0), c1)`` of every changing fluent when each follows
-        x' = c0 + c1*x with c0, c1 constant (``affine_rates``)."""
-        forms = affine_rates(self.derivatives)
-        if forms is None:
+    def _solve_linearly(self) -> Callable[[float], list[float]] | None:
+        """The changing fluents' values as a function of the elapsed time when
+        their rates are linear with constant coefficients
+        (``casplan.task.dynamics.linear_flows``), evaluated from the floats
+        of the start values; None when they are not."""
+        solved = linear_flows(self.derivatives)
+        if solved is None:
             return None
-        return {f: (self.start[f], value(self.derivatives[f], self.start), value(c1, self.start))
-                for f, (_, c1) in forms.items()}
+        order = (TIME, *self.changing, *self._read)
+        index = {f: i for i, f in enumerate(order)}
+        funcs = [compile_expr(solved.values[f], index) for f in self.changing]
+        start = [0.0] + [self.start[f] for f in order[1:]]
+        beyond = [self._beyond(f) for f in self.changing]
+        # sixteen samples per turn of the fastest rotating pair (a condition
+        # on a position that circles changes twice per turn), at most
+        # MAX_STEPS of them: a longer flow has no values beyond, as one that
+        # takes too many integration steps
+        self._spacing = 2 * math.pi / float(solved.turn) / 16 if solved.turn else 0.0
+        reach = self.horizon if not solved.turn else min(self.horizon, self._spacing * MAX_STEPS)
+
+        def values(t: float) -> list[float]:
+            if t > reach:
+                return [math.nan] * len(funcs)
+            start[0] = t
+            out = []
+            for fn, far in zip(funcs, beyond):
+                try:
+                    out.append(fn(start))
+                except OverflowError:
+                    out.append(far)
+            return out
+        return values
+
+    def _beyond(self, f: Fluent) -> float:
+        """The value of ``f`` once its closed form leaves the range of doubles:
+        a fluent that drives only itself has grown in the direction it set
+        out in (or stands still); the others have no value there."""
+        if fluents_of(self.derivatives[f]) & set(self.changing) - {f}:
+            return math.nan
+        slope = value(self.derivatives[f], self.start)
+        return math.copysign(math.inf, slope) if slope else self.start[f]
 
     def poly(self, expr: Expr) -> FloatPoly | None:
         """``expr`` along the flow as a polynomial in the elapsed time, if it is one."""
@@ -180,8 +215,11 @@ class Flow:
     def sample_times(self, until: float | None = None) -> list[float]:
         """Instants at which to sample a condition when looking for changes (up
         to ``until`` at least, the horizon by default)."""
-        if self.polys is not None or self.affine is not None:
+        if self.polys is not None:
             grid = []
+        elif self.linear is not None:
+            steps = min(MAX_STEPS, int(self.horizon / self._spacing)) if self._spacing else -1
+            grid = [self._spacing * i for i in range(steps + 1)]
         else:
             self._integrate_to(self.horizon if until is None else until)
             grid = list(self._times)
@@ -199,13 +237,8 @@ class Flow:
             for f, p in self.polys.items():
                 values[f] = p(t)
             return values
-        if self.affine is not None:
-            exprel = INTERNAL["exprel"]
-            for f, (x0, slope, c1) in self.affine.items():
-                try:
-                    values[f] = x0 + slope * t * exprel(c1 * t) if slope else x0
-                except OverflowError:             # grown beyond a double
-                    values[f] = math.copysign(math.inf, slope)
+        if self.linear is not None:
+            values.update(zip(self.changing, self.linear(t)))
             return values
         x = self._cache.get(t)
         if x is None:
