@@ -30,6 +30,23 @@ def test_a_square_out_of_reach_is_refuted_with_its_reasons_only():
     assert interval.refute(system.reduce().constraints) == 1 | 2 | 4 | 8
 
 
+@pytest.mark.parametrize("u0", [-50.0, 0.0, 1.0, 4.493409456637394, 9.0])
+def test_sinc_is_bounded_by_its_least_value_and_one(u0):
+    """u = x with x near u0: sinc(u) at its true value is never refuted, a
+    value below sinc's least (-0.21723...) or above 1 always is."""
+    def refuted(value: float, op: str) -> bool:
+        system = System()
+        x, u = P.variable("x"), P.variable("u")
+        system.add(P.add(x, P.constant(-Fraction(u0 - 0.5))), GE, 1)
+        system.add(P.add(x, P.constant(-Fraction(u0 + 0.5))), LE, 2)
+        system.add(P.add(u, x, Fraction(-1)), EQ, 4, "u")
+        system.add(P.add(P.call("sinc", "u"), P.constant(-Fraction(value))), op, 8)
+        return interval.refute(system.reduce().constraints) is not None
+    true = math.sin(u0) / u0 if u0 else 1.0
+    assert not refuted(true, EQ) and not refuted(true, GE) and not refuted(true, LE)
+    assert refuted(-0.2173, LE) and refuted(1.0001, GE)
+
+
 def test_durations_bound_what_the_end_times_alone_do_not():
     """d = (tend(1) - tend(0)) * v^2 with v in [0, 1] and the step at most 2
     long cannot reach 3, though tend(0) and tend(1) are unbounded each; it

@@ -15,10 +15,11 @@ is the integral of its rate along the flows of that step. By kind of rate:
   terms couple, so contexts are per source and fluent, not per set of all
   active sources. With the closed-form flows (``casplan.task.dynamics``) the
   contribution in a context is a polynomial in the step's duration over the
-  step's start values, exact, for the non-linear theory. When the flows have
-  no closed form (a rate that depends on its own fluent, a division by a
-  changing fluent) the context is discretised (``casplan.encode.discretise``)
-  and a plan that uses it is approximate until the validator accepts it.
+  step's start values, exact, for the non-linear theory, or an exact integral
+  with sin, cos and exp (``Context.integral``). When the flows have no closed
+  form (drag that grows with the speed it slows, a division by a changing
+  fluent) the context is discretised (``casplan.solve.approximate``) and a
+  plan that uses it is approximate until the validator accepts it.
 
 Copies of a durative action that run at once (casplan/encode/overlap.py) add
 their rates as many times: ASP multiplies constant and tracked rates by their

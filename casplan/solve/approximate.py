@@ -2,8 +2,9 @@
 
 When the contribution has a closed form that is no polynomial
 (casplan.task.dynamics: a polynomial in the time plus multiples of sin, cos or
-exp of an argument linear in it, as a heading that turns at a constant rate; a
-rate affine in its own fluent, as a room that warms towards its supply air; a
+exp of an argument linear in it, as a heading that turns at a constant rate;
+linear rates with constant coefficients, as a room that warms towards its
+supply air or a velocity that turns; a
 division by fluents constant in the step), it is that integral, exact, and the
 step is not split. Otherwise,
 over a step of duration dt the context's fluents follow x' = F(x); the step is

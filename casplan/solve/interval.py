@@ -508,7 +508,13 @@ def _call(op: str, a: Interval) -> Interval | None:
         return -INF if lo <= 0 else _down(_down(math.log(lo))), _up(_up(math.log(hi)))
     if op in ("exprel", "exprel2"):
         return _increasing(INTERNAL[op], lo, hi)
+    if op == "sinc":
+        return SINC_LEAST, 1.0
     return EVERYTHING
+
+
+# sin(z)/z is least (-0.2172336282112...) at the first root of tan z = z, 4.4934...
+SINC_LEAST = -0.21723362821123
 
 
 # how far off exprel and exprel2 may be, relative (both are within a few ulps)

@@ -208,8 +208,8 @@ class Flow:
     def windows(self) -> list[float]:
         """Growing ends of [0, horizon] to search in turn for the first switch
         (each a sample time, so that the samples in a window are all those there)."""
-        if self.polys is not None:
-            return [self.horizon]
+        if self.polys is not None or self.linear is not None:
+            return [self.horizon]          # nothing to integrate: one window
         return [self.horizon * 2**k / SAMPLES for k in range(SAMPLES.bit_length())]
 
     def sample_times(self, until: float | None = None) -> list[float]:

@@ -12,6 +12,7 @@ at each crossing tells its whole story on [0, horizon].
 """
 from __future__ import annotations
 
+import math
 from typing import Iterator
 
 from ..semantics import VAL, Semantics
@@ -85,12 +86,64 @@ class Along:
 
 
 def _sampled_roots(g, times: list[float], horizon: float) -> Iterator[float]:
+    """Roots of ``g`` from its samples at ``times``: where two samples differ
+    in sign, and at the bottom of a dip between samples of one sign (a
+    robot that circles close to an edge crosses it for less time than
+    lies between two samples: the samples show a smallest value, not a
+    sign change)."""
     samples = [(t, g(t)) for t in times if t <= horizon]
     for (a, ga), (b, gb) in zip(samples, samples[1:]):
         if ga == 0:
             yield a
         elif ga * gb < 0:
             yield bisect(g, a, b)
+    for (a, ga), (b, gb), (c, gc) in zip(samples, samples[1:], samples[2:]):
+        if ga * gb > 0 and gb * gc > 0 and abs(gb) < abs(ga) and abs(gb) <= abs(gc) \
+                and _deep(a, abs(ga), b, abs(gb), c, abs(gc)):
+            yield from _dip(g, a, c, 1.0 if gb > 0 else -1.0)
+
+
+def _deep(a: float, fa: float, b: float, fb: float, c: float, fc: float) -> bool:
+    """Whether the parabola through three samples of a dip goes below half of
+    its middle one: a dip that may reach 0 between them, not the rounding
+    noise of a curve that hardly changes."""
+    d1, d2 = (fb - fa) / (b - a), (fc - fb) / (c - b)
+    k = (d2 - d1) / (c - a)
+    if k <= 0:
+        return False
+    t = 0.5 * (a + b) - d1 / (2 * k)
+    return fa + d1 * (t - a) + k * (t - a) * (t - b) < 0.5 * fb
+
+
+GOLDEN = (math.sqrt(5) - 1) / 2
+DIP_ITERATIONS = 80          # golden-section steps: the interval shrinks by 1e-17
+
+
+def _dip(g, a: float, c: float, sign: float) -> Iterator[float]:
+    """The roots on either side of the lowest point of ``sign * g`` on [a, c],
+    if it reaches 0 there."""
+    def h(t: float) -> float:
+        return sign * g(t)
+    lo, hi = a, c
+    x1, x2 = hi - GOLDEN * (hi - lo), lo + GOLDEN * (hi - lo)
+    h1, h2 = h(x1), h(x2)
+    for _ in range(DIP_ITERATIONS):
+        if h1 <= 0 or h2 <= 0:
+            break
+        if h1 < h2:
+            hi, x2, h2 = x2, x1, h1
+            x1 = hi - GOLDEN * (hi - lo)
+            h1 = h(x1)
+        else:
+            lo, x1, h1 = x1, x2, h2
+            x2 = lo + GOLDEN * (hi - lo)
+            h2 = h(x2)
+    bottom, low = (x1, h1) if h1 <= h2 else (x2, h2)
+    if low == 0:
+        yield bottom
+    elif low < 0:
+        yield bisect(g, a, bottom)
+        yield bisect(g, bottom, c)
 
 
 def first_true(cond: Condition, atoms, flow: Flow, horizon: float,
