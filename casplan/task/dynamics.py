@@ -399,6 +399,7 @@ def _pair(p: Fluent, forms: Forms) -> tuple[Fluent, Fraction, Fraction] | None:
 
 
 def _turning_values(p: Fluent, q: Fluent, a: Fraction, b: Fraction) -> dict[Fluent, Expr]:
+    """p and q at TIME: their start values turned by bt and scaled by e^(at)."""
     grow, cos, sin = _waves(a, b)
     return {p: simplify(Op("*", (grow, Op("+", (Op("*", (p, cos)), Op("*", (q, sin))))))),
             q: simplify(Op("*", (grow, Op("-", (Op("*", (q, cos)), Op("*", (p, sin)))))))}
