@@ -30,6 +30,42 @@ def test_a_square_out_of_reach_is_refuted_with_its_reasons_only():
     assert interval.refute(system.reduce().constraints) == 1 | 2 | 4 | 8
 
 
+@settings(max_examples=300, deadline=None)
+@given(st.sampled_from(["sin", "cos"]), st.floats(-1e4, 1e4), st.floats(0, 7),
+       st.floats(0, 1))
+def test_bounds_of_sin_and_cos_hold_their_values(op, lo, width, where):
+    """u in [lo, lo + width]: f(u) op f(a point of it) is never refuted, at
+    the ends, at a peak or trough inside and anywhere between."""
+    f = getattr(math, op)
+    hi = lo + width
+    peaks = [k * math.pi / 2 for k in range(math.ceil(lo / (math.pi / 2)),
+                                            math.floor(hi / (math.pi / 2)) + 1)]
+    for point in (lo, hi, lo + where * width, *peaks[:4]):
+        for compare in (EQ, GE, LE):
+            system = System()
+            x, u = P.variable("x"), P.variable("u")
+            system.add(P.add(x, P.constant(-Fraction(lo))), GE, 1)
+            system.add(P.add(x, P.constant(-Fraction(hi))), LE, 2)
+            system.add(P.add(u, x, Fraction(-1)), EQ, 4, "u")
+            system.add(P.add(P.call(op, "u"), P.constant(-Fraction(f(point)))), compare, 8)
+            assert interval.refute(system.reduce().constraints) is None, (point, compare)
+
+
+def test_a_turn_of_bounded_angle_bounds_its_cosine():
+    """u in [0, 1] (a heading turned by at most 1 rad): cos(u) >= cos(1) > 0.54,
+    so cos(u) <= 0.5 is refuted; sin(u) <= 0.85 is not, sin(u) >= 0.85 is."""
+    def refuted(op: str, value: str, compare: str) -> bool:
+        system = System()
+        x, u = P.variable("x"), P.variable("u")
+        system.add(x, GE, 1)
+        system.add(P.add(x, P.constant(-1)), LE, 2)
+        system.add(P.add(u, x, Fraction(-1)), EQ, 4, "u")
+        system.add(P.add(P.call(op, "u"), P.constant(-Fraction(value))), compare, 8)
+        return interval.refute(system.reduce().constraints) is not None
+    assert refuted("cos", "0.5", LE) and not refuted("cos", "0.55", LE)
+    assert not refuted("sin", "0.85", LE) and refuted("sin", "0.85", GE)
+
+
 @pytest.mark.parametrize("u0", [-50.0, 0.0, 1.0, 4.493409456637394, 9.0])
 def test_sinc_is_bounded_by_its_least_value_and_one(u0):
     """u = x with x near u0: sinc(u) at its true value is never refuted, a

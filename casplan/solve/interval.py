@@ -498,7 +498,7 @@ def _call(op: str, a: Interval) -> Interval | None:
     their ends are moved out by two."""
     lo, hi = a
     if op in ("sin", "cos"):
-        return -1.0, 1.0
+        return _wave(op, lo, hi)
     if op == "exp":
         return max(0.0, _down(_down(math.exp(lo)))) if lo < 709 else _down(_down(math.exp(709.0))), \
             _up(_up(math.exp(hi))) if hi < 709 else INF
@@ -511,6 +511,32 @@ def _call(op: str, a: Interval) -> Interval | None:
     if op == "sinc":
         return SINC_LEAST, 1.0
     return EVERYTHING
+
+
+# sin and cos are within an ulp or so of their values; the multiples of pi/2
+# where they peak are computed in floats, so a peak this close outside an
+# argument's bounds counts as inside (relative to the argument's size)
+WAVE_ERROR = 1e-12
+LARGEST_ARGUMENT = 1e9       # beyond it, bounds of -1 and 1
+
+
+def _wave(op: str, lo: float, hi: float) -> Interval:
+    """Bounds of sin or cos on [lo, hi]: the values at the ends, moved out by
+    WAVE_ERROR, or 1 (-1) where a peak (trough) lies in between. A step of
+    bounded duration turns a heading through a bounded angle, so that the
+    cosine of a turn of at most a quarter is not also taken to be -1."""
+    if not (-LARGEST_ARGUMENT < lo and hi < LARGEST_ARGUMENT) or hi - lo >= 2 * math.pi:
+        return -1.0, 1.0
+    f = math.sin if op == "sin" else math.cos
+    peak = math.pi / 2 if op == "sin" else 0.0          # troughs lie pi further on
+    slack = WAVE_ERROR * max(1.0, abs(lo), abs(hi))
+    ends = (f(lo), f(hi))
+    low, high = max(-1.0, min(ends) - WAVE_ERROR), min(1.0, max(ends) + WAVE_ERROR)
+
+    def between(at: float) -> bool:
+        k = math.ceil((lo - slack - at) / (2 * math.pi))
+        return at + 2 * math.pi * k <= hi + slack
+    return (-1.0 if between(peak + math.pi) else low), (1.0 if between(peak) else high)
 
 
 # sin(z)/z is least (-0.2172336282112...) at the first root of tan z = z, 4.4934...
