@@ -141,3 +141,16 @@ def test_a_dip_below_an_edge_between_two_samples_is_found(depth):
     assert found is not None
     assert found[0] == pytest.approx(heading + math.acos(depth - 1), abs=1e-9)    # y = 0
     assert -depth * (1 + 1e-6) <= flow.at(found[1])[Y] < 0
+
+
+def test_flows_beyond_the_range_of_doubles():
+    """x' = x from 1 is infinite after 1000 time units (it grew the way it set
+    out); a velocity that turns while it grows has no value there, and one
+    that stands still keeps its value."""
+    growing = Flow({X: 1.0}, {X: X}, 2000.0)
+    assert growing.at(1000.0)[X] == math.inf and growing.at(1.0)[X] == pytest.approx(math.e)
+    level = Fluent("level")          # x' = x - level from x = level: it stands still
+    still = Flow({X: 3.0, level: 3.0}, {X: Op("-", (X, level))}, 2000.0)
+    assert still.at(2000.0)[X] == 3.0 and not hasattr(still, "_steps")
+    spiral = Flow(START, turning(1, 1), 2000.0)
+    assert math.isnan(spiral.at(1000.0)[VX]) and math.isfinite(spiral.at(10.0)[VX])
