@@ -233,7 +233,10 @@ def _repeated(points: list[tuple[int, Fraction]], report: Report, seen: dict | N
     """Whether the invariant's first failure inside a step is where an
     earlier refinement put a checkpoint for it (recorded in ``seen``): the
     candidate met it there, and the validator found it false all the same
-    (a robot that comes to rest, after a day, a hair outside its surface)."""
+    (met at the checkpoint only to within the validator's floats). In a
+    long step, failures within EDGE of each other as fractions may lie
+    seconds apart: the candidate is then forbidden, which loses it but
+    claims nothing."""
     if seen is None:
         return False
     step, fraction = points[0]
