@@ -387,7 +387,7 @@ def _pair(p: Fluent, forms: Forms) -> tuple[Fluent, Fraction, Fraction] | None:
     if len(others) != 1 or c0 != ZERO:
         return None
     (q,) = others
-    d0, ls = forms.get(q, (None, {}))
+    d0, ls = forms[q]
     if d0 != ZERO or ls.keys() - {q} != {p}:
         return None
     a, b, a2, minus_b = (ks.get(p, ZERO), ks[q], ls.get(q, ZERO), ls[p])
